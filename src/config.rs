@@ -1,0 +1,491 @@
+//! Every hyperparameter of the project, in one tree of serde structs.
+//!
+//! Each field's doc says what it is and where its default comes from (the paper's Table 2, its
+//! equations, MPE's simple_tag, or `SPEC.md` where the paper is silent). A config is read from
+//! JSON, where any subset of fields may be given; unknown fields, wrong types and values out of
+//! range are refused with a message that names the field:
+//!
+//! ```
+//! use maddpg_e::config::Config;
+//! let err = Config::from_json(r#"{"emotion": {"phi": 1.5}}"#).unwrap_err();
+//! assert!(err.to_string().contains("emotion.phi = 1.5 is outside [0, 1]"));
+//! let err = Config::from_json(r#"{"world": {"dynamcs": "mpe"}}"#).unwrap_err();
+//! assert!(err.to_string().contains("world: unknown field `dynamcs`"));
+//! ```
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{from_json_with_path, Error, Result};
+
+/// The whole configuration: the world, the task on it, its rewards and the emotion module.
+#[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct Config {
+    pub world: WorldConfig,
+    pub task: TaskConfig,
+    pub reward: RewardConfig,
+    pub emotion: EmotionConfig,
+}
+
+/// Which equations move the bodies (SPEC 1.1).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Dynamics {
+    /// The paper's kinematics, eq. 4: heading, speed, solid obstacles and walls.
+    #[default]
+    Paper,
+    /// MPE2's force model (simple_tag_v3), for parity with PettingZoo.
+    Mpe,
+}
+
+/// A mover's size and limits.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BodySpec {
+    /// Disc radius.
+    pub radius: f64,
+    /// Top speed (units per second).
+    pub max_speed: f64,
+    /// Acceleration at full throttle (paper: dv/dt; mpe: force per unit mass).
+    pub accel: f64,
+    /// Turn rate at full steer, rad/s (paper dynamics only).
+    pub turn_rate: f64,
+}
+
+/// MPE's physical constants (MPE2 `core.World`), used by the `mpe` dynamics only.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MpeConfig {
+    /// Velocity damping per step; MPE2 `World.damping` = 0.25.
+    pub damping: f64,
+    /// Stiffness of the soft contact; MPE2 `World.contact_force` = 1e2.
+    pub contact_force: f64,
+    /// Softness of the contact; MPE2 `World.contact_margin` = 1e-3.
+    pub contact_margin: f64,
+    /// Mass of every mover; MPE2 `Entity.initial_mass` = 1.
+    pub mass: f64,
+}
+
+impl Default for MpeConfig {
+    fn default() -> Self {
+        MpeConfig {
+            damping: 0.25,
+            contact_force: 1e2,
+            contact_margin: 1e-3,
+            mass: 1.0,
+        }
+    }
+}
+
+/// The physical world (SPEC 1).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct WorldConfig {
+    /// Which dynamics; SPEC 1.1 makes the paper's eq. 4 the default.
+    pub dynamics: Dynamics,
+    /// Time step in seconds; MPE's `World.dt` = 0.1.
+    pub dt: f64,
+    /// Half the side of the square arena [-h, h]^2; SPEC 1: h = 1.
+    pub arena_half: f64,
+    /// The chasers; MPE simple_tag's adversaries (0.075, 1.0, 3.0) and SPEC's 5 rad/s.
+    pub chaser: BodySpec,
+    /// The target; MPE simple_tag's good agent (0.05, 1.3, 4.0) and SPEC's 6 rad/s.
+    pub target: BodySpec,
+    /// Obstacle radius; MPE simple_tag's landmarks, 0.2.
+    pub obstacle_radius: f64,
+    /// Constants of the `mpe` dynamics.
+    pub mpe: MpeConfig,
+}
+
+impl Default for WorldConfig {
+    fn default() -> Self {
+        WorldConfig {
+            dynamics: Dynamics::Paper,
+            dt: 0.1,
+            arena_half: 1.0,
+            chaser: BodySpec {
+                radius: 0.075,
+                max_speed: 1.0,
+                accel: 3.0,
+                turn_rate: 5.0,
+            },
+            target: BodySpec {
+                radius: 0.05,
+                max_speed: 1.3,
+                accel: 4.0,
+                turn_rate: 6.0,
+            },
+            obstacle_radius: 0.2,
+            mpe: MpeConfig::default(),
+        }
+    }
+}
+
+/// Where an episode starts (SPEC 1.2).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Start {
+    /// The paper's Table 3, "Initial Positions 1".
+    #[default]
+    Fixed1,
+    /// The paper's Table 3, "Initial Positions 2".
+    Fixed2,
+    /// Uniform, rejection-sampled so that nothing overlaps.
+    Random,
+}
+
+/// How the target moves (SPEC 1.3).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum TargetBehaviour {
+    /// Flees the chasers, avoiding walls and obstacles.
+    #[default]
+    Evade,
+    /// A smooth random walk.
+    Random,
+    /// Stays where it starts.
+    Static,
+    /// Its action is given by the caller.
+    External,
+}
+
+/// When a chaser has "searched" the target (SPEC 1.5).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Criterion {
+    /// Eq. 15: the target lies inside the chaser's disc, and the chaser overlaps nothing else.
+    #[default]
+    Contain,
+    /// MPE's collision test: the two discs overlap.
+    Touch,
+}
+
+/// The evading target's steering (SPEC 1.3; the numbers are ours, the paper gives none).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EvadeConfig {
+    /// A chaser closer than this makes the target run at full speed; SPEC's "~0.8".
+    pub panic_range: f64,
+    /// Walls and obstacles closer than this repel the target; SPEC's "~0.3".
+    pub repel_range: f64,
+    /// Standard deviation of the noise added to the unit steering direction; "a little".
+    pub noise: f64,
+    /// Speed when no chaser is near, as a fraction of max speed.
+    pub cruise: f64,
+}
+
+impl Default for EvadeConfig {
+    fn default() -> Self {
+        EvadeConfig {
+            panic_range: 0.8,
+            repel_range: 0.3,
+            noise: 0.2,
+            cruise: 0.5,
+        }
+    }
+}
+
+/// The target-search task on the world (SPEC 1.2-1.5).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TaskConfig {
+    /// Steps per episode, T; the paper's Table 2: 50.
+    pub episode_len: usize,
+    /// Initial positions; the paper's experiment 1 (`fixed1`, `fixed2`) or 2 (`random`).
+    pub start: Start,
+    /// What the target does; SPEC 1.3 defaults to `evade`.
+    pub target: TargetBehaviour,
+    /// Search success test; eq. 15 (`contain`) is the paper's.
+    pub criterion: Criterion,
+    /// A chaser sees the target within this distance; SPEC 1.4: the whole arena (> 2 sqrt 2).
+    pub sense_range: f64,
+    /// Random starts: movers uniform in [-b, b]^2; SPEC 1.2: 0.9.
+    pub random_mover_box: f64,
+    /// Random starts: obstacles uniform in [-b, b]^2; SPEC 1.2: 0.7.
+    pub random_obstacle_box: f64,
+    /// The `evade` behaviour's parameters.
+    pub evade: EvadeConfig,
+    /// The `random` behaviour: standard deviation of the heading change per step, radians.
+    pub walk_turn_noise: f64,
+}
+
+impl Default for TaskConfig {
+    fn default() -> Self {
+        TaskConfig {
+            episode_len: 50,
+            start: Start::Fixed1,
+            target: TargetBehaviour::Evade,
+            criterion: Criterion::Contain,
+            sense_range: 3.0,
+            random_mover_box: 0.9,
+            random_obstacle_box: 0.7,
+            evade: EvadeConfig::default(),
+            walk_turn_noise: 0.5,
+        }
+    }
+}
+
+/// Whose reward a critic learns from (SPEC 2).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RewardMode {
+    /// Cooperative: every critic learns from the team reward R(t), eq. 5.
+    #[default]
+    Team,
+    /// Critic i learns from its own R_i(t).
+    Individual,
+}
+
+/// The environmental rewards of section 3.1 and the distance term of eq. 5.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct RewardConfig {
+    /// r1: a chaser that searched the target this step; section 3.1: +10.
+    pub search_bonus: f64,
+    /// r2: a chaser that collides with an obstacle; section 3.1: -2.
+    pub obstacle_penalty: f64,
+    /// r3's collision penalty factor lambda; SPEC 2: 0.1 (the paper gives no value).
+    pub lambda: f64,
+    /// r3 divides by max(distance, this), so that overlapping centres stay finite; SPEC 2: 0.01.
+    pub crowd_min_dist: f64,
+    /// r4 starts where max(|x|, |y|) reaches this; section 3.1: 0.9.
+    pub bound_start: f64,
+    /// r4's slope; section 3.1: 10.
+    pub bound_scale: f64,
+    /// Eq. 5's distance coefficient: R_i includes -c * d_i; c = 0.1.
+    pub distance_coef: f64,
+    /// Team or individual reward for the critics; SPEC 2: team.
+    pub mode: RewardMode,
+}
+
+impl Default for RewardConfig {
+    fn default() -> Self {
+        RewardConfig {
+            search_bonus: 10.0,
+            obstacle_penalty: -2.0,
+            lambda: 0.1,
+            crowd_min_dist: 0.01,
+            bound_start: 0.9,
+            bound_scale: 10.0,
+            distance_coef: 0.1,
+            mode: RewardMode::Team,
+        }
+    }
+}
+
+/// When the emotion coefficient of an episode is applied (SPEC 3).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Timing {
+    /// Hold episode m's transitions until it ends, then label them with C_m.
+    #[default]
+    Relabel,
+    /// Label episode m's transitions with C_{m-1}, known when the episode starts.
+    Causal,
+}
+
+/// The emotion module, eqs. 10-14 (SPEC 3).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct EmotionConfig {
+    /// Eq. 11's weight of joy, phi in [0, 1]; SPEC 3: 1.0.
+    pub phi: f64,
+    /// Eq. 11's weight of fear, delta in [0, 1]; SPEC 3: 0.5.
+    pub delta: f64,
+    /// Eq. 11's weight of sadness, omega in [0, 1]; SPEC 3: 0.5.
+    pub omega: f64,
+    /// Eq. 14's emotional motivation reward parameter k in [0, 1]; SPEC 3: 0.5.
+    pub k: f64,
+    /// Lower clamp of rho = H_{m-1}/H_m (the paper leaves it unbounded); SPEC 3: -1.
+    pub rho_min: f64,
+    /// Upper clamp of rho; SPEC 3: 2.
+    pub rho_max: f64,
+    /// |H_m| below this counts as zero, and rho = 1; SPEC 3: 1e-6.
+    pub zero_eps: f64,
+    /// Relabel (default) or causal timing of C.
+    pub timing: Timing,
+}
+
+impl Default for EmotionConfig {
+    fn default() -> Self {
+        EmotionConfig {
+            phi: 1.0,
+            delta: 0.5,
+            omega: 0.5,
+            k: 0.5,
+            rho_min: -1.0,
+            rho_max: 2.0,
+            zero_eps: 1e-6,
+            timing: Timing::Relabel,
+        }
+    }
+}
+
+/// Collects every out-of-range value, so one message lists them all.
+#[derive(Default)]
+pub(crate) struct Check {
+    errors: Vec<String>,
+}
+
+impl Check {
+    /// `lo <= v <= hi`, or with `open_lo`, `lo < v <= hi`.
+    pub(crate) fn range(&mut self, name: &str, v: f64, lo: f64, hi: f64, open_lo: bool) {
+        let ok = v.is_finite() && (if open_lo { v > lo } else { v >= lo }) && v <= hi;
+        if !ok {
+            let open = if open_lo { "(" } else { "[" };
+            self.errors
+                .push(format!("{name} = {v} is outside {open}{lo}, {hi}]"));
+        }
+    }
+
+    /// An integer in `lo..=hi`.
+    pub(crate) fn count(&mut self, name: &str, v: usize, lo: usize, hi: usize) {
+        if v < lo || v > hi {
+            self.errors
+                .push(format!("{name} = {v} is outside [{lo}, {hi}]"));
+        }
+    }
+
+    /// A free-form condition between fields.
+    pub(crate) fn require(&mut self, ok: bool, message: String) {
+        if !ok {
+            self.errors.push(message);
+        }
+    }
+
+    pub(crate) fn finish(self) -> Result<()> {
+        if self.errors.is_empty() {
+            Ok(())
+        } else {
+            Err(Error::Config(self.errors.join("; ")))
+        }
+    }
+}
+
+impl BodySpec {
+    fn check(&self, c: &mut Check, name: &str) {
+        c.range(&format!("{name}.radius"), self.radius, 0.0, 0.5, true);
+        c.range(
+            &format!("{name}.max_speed"),
+            self.max_speed,
+            0.0,
+            10.0,
+            true,
+        );
+        c.range(&format!("{name}.accel"), self.accel, 0.0, 100.0, true);
+        c.range(
+            &format!("{name}.turn_rate"),
+            self.turn_rate,
+            0.0,
+            100.0,
+            true,
+        );
+    }
+}
+
+impl Config {
+    /// Reads a config from JSON over the defaults, then validates it.
+    pub fn from_json(text: &str) -> Result<Config> {
+        let cfg: Config = from_json_with_path(text, Error::Config)?;
+        cfg.validate()?;
+        Ok(cfg)
+    }
+
+    /// Checks every range; the error lists each offending field.
+    pub fn validate(&self) -> Result<()> {
+        let mut c = Check::default();
+        self.check_into(&mut c);
+        c.finish()
+    }
+
+    pub(crate) fn check_into(&self, c: &mut Check) {
+        let w = &self.world;
+        c.range("world.dt", w.dt, 0.0, 1.0, true);
+        c.range("world.arena_half", w.arena_half, 0.0, 10.0, true);
+        w.chaser.check(c, "world.chaser");
+        w.target.check(c, "world.target");
+        c.range("world.obstacle_radius", w.obstacle_radius, 0.0, 0.5, true);
+        c.range("world.mpe.damping", w.mpe.damping, 0.0, 0.99, false);
+        c.range(
+            "world.mpe.contact_force",
+            w.mpe.contact_force,
+            0.0,
+            1e4,
+            false,
+        );
+        c.range(
+            "world.mpe.contact_margin",
+            w.mpe.contact_margin,
+            0.0,
+            1.0,
+            true,
+        );
+        c.range("world.mpe.mass", w.mpe.mass, 0.0, 100.0, true);
+
+        let t = &self.task;
+        c.count("task.episode_len", t.episode_len, 1, 10_000);
+        c.range("task.sense_range", t.sense_range, 0.0, 100.0, true);
+        c.range(
+            "task.random_mover_box",
+            t.random_mover_box,
+            0.0,
+            w.arena_half,
+            true,
+        );
+        c.range(
+            "task.random_obstacle_box",
+            t.random_obstacle_box,
+            0.0,
+            w.arena_half,
+            false,
+        );
+        c.range(
+            "task.evade.panic_range",
+            t.evade.panic_range,
+            0.0,
+            10.0,
+            false,
+        );
+        c.range(
+            "task.evade.repel_range",
+            t.evade.repel_range,
+            0.0,
+            2.0,
+            false,
+        );
+        c.range("task.evade.noise", t.evade.noise, 0.0, 2.0, false);
+        c.range("task.evade.cruise", t.evade.cruise, 0.0, 1.0, false);
+        c.range("task.walk_turn_noise", t.walk_turn_noise, 0.0, 10.0, false);
+
+        let r = &self.reward;
+        c.range("reward.search_bonus", r.search_bonus, 0.0, 1000.0, false);
+        c.range(
+            "reward.obstacle_penalty",
+            r.obstacle_penalty,
+            -1000.0,
+            0.0,
+            false,
+        );
+        c.range("reward.lambda", r.lambda, 0.0, 10.0, false);
+        c.range("reward.crowd_min_dist", r.crowd_min_dist, 0.0, 1.0, true);
+        c.range("reward.bound_start", r.bound_start, 0.0, w.arena_half, true);
+        c.range("reward.bound_scale", r.bound_scale, 0.0, 1000.0, false);
+        c.range("reward.distance_coef", r.distance_coef, 0.0, 10.0, false);
+
+        let e = &self.emotion;
+        c.range("emotion.phi", e.phi, 0.0, 1.0, false);
+        c.range("emotion.delta", e.delta, 0.0, 1.0, false);
+        c.range("emotion.omega", e.omega, 0.0, 1.0, false);
+        c.range("emotion.k", e.k, 0.0, 1.0, false);
+        c.range("emotion.rho_min", e.rho_min, -100.0, 100.0, false);
+        c.range("emotion.rho_max", e.rho_max, -100.0, 100.0, false);
+        c.require(
+            !(e.rho_min.is_finite() && e.rho_max.is_finite()) || e.rho_min < e.rho_max,
+            format!(
+                "emotion.rho_min = {} must be below emotion.rho_max = {}",
+                e.rho_min, e.rho_max
+            ),
+        );
+        c.range("emotion.zero_eps", e.zero_eps, 0.0, 1.0, true);
+    }
+}

@@ -1,0 +1,23 @@
+//! MADDPG-E: multi-agent DDPG with emotional intrinsic motivation (Zhang et al., Applied
+//! Sciences 13(21):11951, 2023), on a target-search world after MPE's predator-prey.
+//!
+//! The data path reads in one direction: [`world`] (physics) -> [`scenario`] (the task:
+//! starts, target, rewards, success) -> [`obs`] (what chasers see) -> [`emotion`] (eqs. 10-14)
+//! -> the learners -> metrics -> the wasm worker -> the page. Only [`wasm`] knows wasm-bindgen.
+
+pub mod config;
+pub mod emotion;
+pub mod error;
+pub mod frame;
+pub mod obs;
+pub mod rng;
+pub mod rollout;
+pub mod scenario;
+pub mod schema;
+pub mod world;
+
+#[cfg(target_arch = "wasm32")]
+pub mod wasm;
+
+pub use config::Config;
+pub use error::{Error, Result};

@@ -1,0 +1,75 @@
+//! The one seeded random number generator. The trainer owns it and lends it to everything that
+//! draws (initial weights, exploration noise, replay sampling, random starts, the target's
+//! noise), so a seed fixes a run bit for bit on one build. candle's own CPU RNG cannot be seeded,
+//! which is why nothing here ever calls `Tensor::randn`.
+//!
+//! ```
+//! use maddpg_e::rng::Rng;
+//! let (mut a, mut b) = (Rng::new(7), Rng::new(7));
+//! assert_eq!(a.uniform(-1.0, 1.0), b.uniform(-1.0, 1.0));
+//! assert_eq!(a.normal(), b.normal());
+//! ```
+
+use rand::rngs::StdRng;
+use rand::{Rng as _, RngCore, SeedableRng};
+
+/// A seeded generator with the few distributions the project needs.
+#[derive(Clone, Debug)]
+pub struct Rng {
+    inner: StdRng,
+    /// Box-Muller makes normals in pairs; the second waits here.
+    spare: Option<f64>,
+}
+
+impl Rng {
+    /// A generator fixed by `seed`.
+    pub fn new(seed: u64) -> Rng {
+        Rng {
+            inner: StdRng::seed_from_u64(seed),
+            spare: None,
+        }
+    }
+
+    /// Uniform in `[lo, hi)`.
+    pub fn uniform(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.inner.random::<f64>()
+    }
+
+    /// Uniform integer in `0..n` (`n > 0`).
+    pub fn below(&mut self, n: usize) -> usize {
+        self.inner.random_range(0..n)
+    }
+
+    /// A raw 64-bit draw, for seeding a derived generator.
+    pub fn next_u64(&mut self) -> u64 {
+        self.inner.next_u64()
+    }
+
+    /// Standard normal, by the Box-Muller transform.
+    pub fn normal(&mut self) -> f64 {
+        if let Some(z) = self.spare.take() {
+            return z;
+        }
+        // 1 - u keeps the logarithm's argument in (0, 1].
+        let u1 = 1.0 - self.inner.random::<f64>();
+        let u2 = self.inner.random::<f64>();
+        let r = (-2.0 * u1.ln()).sqrt();
+        let theta = std::f64::consts::TAU * u2;
+        self.spare = Some(r * theta.sin());
+        r * theta.cos()
+    }
+
+    /// Fills `out` with `N(0, std^2)` draws, as `f32` (network initialisation, noise).
+    pub fn fill_normal(&mut self, out: &mut [f32], std: f64) {
+        for x in out {
+            *x = (self.normal() * std) as f32;
+        }
+    }
+
+    /// Fills `out` with `U(-bound, bound)` draws, as `f32`.
+    pub fn fill_uniform(&mut self, out: &mut [f32], bound: f64) {
+        for x in out {
+            *x = self.uniform(-bound, bound) as f32;
+        }
+    }
+}

@@ -1,0 +1,398 @@
+//! The target-search task on the world: starts, the target's behaviour, rewards, search success.
+//!
+//! | entity | index | count | radius | moves |
+//! |---|---|---|---|---|
+//! | chaser (the paper's agents, red) | 0..3 | 3 | 0.075 | the learners' actions |
+//! | target (green) | 3 | 1 | 0.05 | `task.target`: evade, random, static or external |
+//! | obstacle (black) | 4..6 | 2 | 0.2 | never |
+//!
+//! Rewards per chaser and step (section 3.1 and eq. 5), kept apart in [`RewardParts`]:
+//! r1 search bonus, r2 obstacle penalty, r3 crowding penalty, r4 bound penalty, and the distance
+//! term `-0.1 d_i`. The emotion reward of eq. 13 is not here: it needs the whole episode, and the
+//! trainer adds it.
+//!
+//! ```
+//! use maddpg_e::config::Config;
+//! use maddpg_e::rng::Rng;
+//! use maddpg_e::scenario::Scenario;
+//! let mut rng = Rng::new(1);
+//! let mut sc = Scenario::new(&Config::default());
+//! sc.reset(&mut rng);
+//! let out = sc.step(&[[0.0, 1.0]; 3], None, &mut rng);
+//! assert!(!out.terminated && !out.truncated);
+//! assert!(out.rewards[0].distance < 0.0);
+//! ```
+
+use glam::DVec2;
+
+use crate::config::{Config, Criterion, Dynamics, Start, TargetBehaviour};
+use crate::emotion::EpisodeCounts;
+use crate::rng::Rng;
+use crate::world::{wrap_angle, World, N_CHASERS, N_MOVERS, N_OBSTACLES, TARGET};
+
+/// Where every body starts: the three chasers, the target and the two obstacles.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct StartState {
+    pub chasers: [DVec2; N_CHASERS],
+    pub target: DVec2,
+    pub obstacles: [DVec2; N_OBSTACLES],
+}
+
+impl StartState {
+    /// The paper's Table 3 (which repeats its Obstacle2 row: there are two obstacles).
+    pub fn table3(start: Start) -> Option<StartState> {
+        let v = DVec2::new;
+        match start {
+            Start::Fixed1 => Some(StartState {
+                chasers: [v(-0.60, 0.30), v(0.00, 0.50), v(0.50, -0.20)],
+                target: v(0.00, 0.10),
+                obstacles: [v(-0.10, -0.15), v(0.55, 0.55)],
+            }),
+            Start::Fixed2 => Some(StartState {
+                chasers: [v(0.45, -0.15), v(0.60, 0.60), v(0.65, -0.52)],
+                target: v(0.65, 0.00),
+                obstacles: [v(0.40, 0.45), v(0.40, -0.55)],
+            }),
+            Start::Random => None,
+        }
+    }
+}
+
+/// One chaser's reward at one step, term by term.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct RewardParts {
+    /// Eq. 5's `-0.1 * d_i`.
+    pub distance: f64,
+    /// r1: the search bonus.
+    pub search: f64,
+    /// r2: the obstacle penalty.
+    pub obstacle: f64,
+    /// r3: the penalty for overlapping other chasers.
+    pub crowd: f64,
+    /// r4: the penalty for nearing the bounds.
+    pub bound: f64,
+}
+
+impl RewardParts {
+    /// The environmental reward set r^e = r1 + r2 + r3 + r4 (what eq. 13 scales).
+    pub fn env(&self) -> f64 {
+        self.search + self.obstacle + self.crowd + self.bound
+    }
+
+    /// The extrinsic reward of eq. 5, without its emotion term: `-0.1 d_i + r^e_i`.
+    pub fn extrinsic(&self) -> f64 {
+        self.distance + self.env()
+    }
+}
+
+/// What one step produced.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepOutcome {
+    pub rewards: [RewardParts; N_CHASERS],
+    /// Chaser i searched the target this step (criterion `task.criterion`).
+    pub searched: [bool; N_CHASERS],
+    /// Chaser i collided with an obstacle, another chaser or a bound (the paper's state 3).
+    pub fear: [bool; N_CHASERS],
+    /// A search success ended the episode: the bootstrap is masked.
+    pub terminated: bool,
+    /// The episode ran out of steps: the bootstrap is kept.
+    pub truncated: bool,
+}
+
+/// What the emotion module needs of an episode, gathered step by step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct EpisodeTally {
+    /// Chaser i searched the target at least once.
+    pub searched: [bool; N_CHASERS],
+    /// Chaser i collided at least once.
+    pub feared: [bool; N_CHASERS],
+    /// Sum over steps of chaser i's distance term `-0.1 d_i`.
+    pub distance_sum: [f64; N_CHASERS],
+    pub steps: usize,
+    /// Chaser-steps in collision.
+    pub collisions: usize,
+    /// The step (1-based) at which the target was searched.
+    pub success_step: Option<usize>,
+}
+
+impl EpisodeTally {
+    fn record(&mut self, out: &StepOutcome) {
+        self.steps += 1;
+        for i in 0..N_CHASERS {
+            self.searched[i] |= out.searched[i];
+            self.feared[i] |= out.fear[i];
+            self.distance_sum[i] += out.rewards[i].distance;
+            self.collisions += out.fear[i] as usize;
+        }
+        if out.terminated && self.success_step.is_none() {
+            self.success_step = Some(self.steps);
+        }
+    }
+
+    /// K_joy, K_sad, K_fear and r_sad (SPEC 3: r_sad is the mean over the sad chasers and the
+    /// episode's steps of their distance term; 0 when no chaser is sad).
+    pub fn counts(&self) -> EpisodeCounts {
+        let k_joy = self.searched.iter().filter(|&&s| s).count();
+        let k_sad = N_CHASERS - k_joy;
+        let k_fear = self.feared.iter().filter(|&&f| f).count();
+        let sad_sum: f64 = (0..N_CHASERS)
+            .filter(|&i| !self.searched[i])
+            .map(|i| self.distance_sum[i])
+            .sum();
+        let r_sad = if k_sad == 0 || self.steps == 0 {
+            0.0
+        } else {
+            sad_sum / (k_sad * self.steps) as f64
+        };
+        EpisodeCounts {
+            k_joy,
+            k_sad,
+            k_fear,
+            r_sad,
+        }
+    }
+}
+
+/// The task: a world, the step counter and the episode's tally.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    pub cfg: Config,
+    pub world: World,
+    /// Steps taken in this episode.
+    pub t: usize,
+    pub tally: EpisodeTally,
+    /// The `random` target's wandering heading.
+    walk_heading: f64,
+}
+
+impl Scenario {
+    /// A scenario for `cfg` (assumed validated), at the origin until [`Scenario::reset`].
+    pub fn new(cfg: &Config) -> Scenario {
+        Scenario {
+            cfg: cfg.clone(),
+            world: World::new(cfg.world),
+            t: 0,
+            tally: EpisodeTally::default(),
+            walk_heading: 0.0,
+        }
+    }
+
+    /// Starts an episode at `task.start` (random starts draw from `rng`).
+    pub fn reset(&mut self, rng: &mut Rng) {
+        let start = match StartState::table3(self.cfg.task.start) {
+            Some(s) => s,
+            None => self.random_start(rng),
+        };
+        let headings: [f64; N_MOVERS] = match self.cfg.task.start {
+            Start::Random => std::array::from_fn(|_| rng.uniform(-1.0, 1.0) * std::f64::consts::PI),
+            _ => [0.0; N_MOVERS],
+        };
+        self.reset_to(&start, &headings);
+    }
+
+    /// Starts an episode at `start`, movers at rest with the given headings.
+    pub fn reset_to(&mut self, start: &StartState, headings: &[f64; N_MOVERS]) {
+        for (i, p) in start.chasers.iter().enumerate() {
+            self.world.place_mover(i, *p, headings[i], 0.0);
+        }
+        self.world
+            .place_mover(TARGET, start.target, headings[TARGET], 0.0);
+        self.world.obstacles = start.obstacles;
+        self.world.contacts = Default::default();
+        self.t = 0;
+        self.tally = EpisodeTally::default();
+        self.walk_heading = self.world.movers[TARGET].heading;
+    }
+
+    /// Obstacles uniform in the obstacle box, movers in the mover box, rejection-sampled so that
+    /// no two discs overlap (SPEC 1.2).
+    fn random_start(&self, rng: &mut Rng) -> StartState {
+        let w = &self.world;
+        let (mb, ob) = (
+            self.cfg.task.random_mover_box,
+            self.cfg.task.random_obstacle_box,
+        );
+        let mut placed: Vec<(DVec2, f64)> = Vec::with_capacity(N_MOVERS + N_OBSTACLES);
+        let mut draw = |b: f64, r: f64, placed: &mut Vec<(DVec2, f64)>| {
+            // A generous bound on tries: the default geometry needs a handful; an absurd config
+            // (discs that cannot fit) takes the last draw rather than spinning forever.
+            let mut p = DVec2::ZERO;
+            for _ in 0..10_000 {
+                p = DVec2::new(rng.uniform(-b, b), rng.uniform(-b, b));
+                if placed.iter().all(|(q, rq)| p.distance(*q) >= r + rq) {
+                    break;
+                }
+            }
+            placed.push((p, r));
+            p
+        };
+        let obstacles = std::array::from_fn(|_| draw(ob, w.cfg.obstacle_radius, &mut placed));
+        let chasers = std::array::from_fn(|_| draw(mb, w.cfg.chaser.radius, &mut placed));
+        let target = draw(mb, w.cfg.target.radius, &mut placed);
+        StartState {
+            chasers,
+            target,
+            obstacles,
+        }
+    }
+
+    /// One step: the target's action (`target_action` is used only by the `external`
+    /// behaviour; `None` means no action), physics, rewards, success.
+    pub fn step(
+        &mut self,
+        chaser_actions: &[[f64; 2]; N_CHASERS],
+        target_action: Option<[f64; 2]>,
+        rng: &mut Rng,
+    ) -> StepOutcome {
+        let target = match self.cfg.task.target {
+            TargetBehaviour::External => target_action.unwrap_or([0.0, 0.0]),
+            _ => self.target_policy(rng),
+        };
+        let actions = [
+            chaser_actions[0],
+            chaser_actions[1],
+            chaser_actions[2],
+            target,
+        ];
+        self.world.step(&actions);
+        self.t += 1;
+        let out = self.evaluate();
+        self.tally.record(&out);
+        out
+    }
+
+    /// Rewards, collisions and search success of the current state.
+    fn evaluate(&self) -> StepOutcome {
+        let w = &self.world;
+        let r = &self.cfg.reward;
+        let rc = w.cfg.chaser.radius;
+        let rt = w.cfg.target.radius;
+        let pt = w.movers[TARGET].pos;
+        let mut out = StepOutcome::default();
+        for i in 0..N_CHASERS {
+            let pi = w.movers[i].pos;
+            let d = pi.distance(pt);
+            let part = &mut out.rewards[i];
+            part.distance = -r.distance_coef * d;
+
+            let hit_obstacle = w.contacts.obstacle[i];
+            if hit_obstacle {
+                part.obstacle = r.obstacle_penalty; // r2
+            }
+            let mut crowded = false;
+            for j in (0..N_CHASERS).filter(|&j| j != i) {
+                let dij = pi.distance(w.movers[j].pos);
+                if dij < 2.0 * rc {
+                    crowded = true;
+                    part.crowd -= r.lambda / dij.max(r.crowd_min_dist); // r3
+                }
+            }
+            let edge = pi.x.abs().max(pi.y.abs());
+            let at_bound = edge >= r.bound_start;
+            if at_bound {
+                part.bound = -r.bound_scale * (edge - r.bound_start); // r4
+            }
+            out.fear[i] = hit_obstacle || crowded || at_bound || w.contacts.wall[i];
+
+            out.searched[i] = match self.cfg.task.criterion {
+                // eq. 15: no overlap with chasers or obstacles, and |D_i - D_t| <= R_i - R_t.
+                Criterion::Contain => !hit_obstacle && !crowded && d <= rc - rt,
+                Criterion::Touch => d <= rc + rt,
+            };
+            if out.searched[i] {
+                part.search = r.search_bonus; // r1
+            }
+        }
+        out.terminated = out.searched.iter().any(|&s| s);
+        out.truncated = !out.terminated && self.t >= self.cfg.task.episode_len;
+        out
+    }
+
+    /// The scripted target's action for this step.
+    fn target_policy(&mut self, rng: &mut Rng) -> [f64; 2] {
+        let task = self.cfg.task;
+        let me = self.world.movers[TARGET];
+        match task.target {
+            TargetBehaviour::Static | TargetBehaviour::External => match self.world.cfg.dynamics {
+                Dynamics::Paper => [0.0, -1.0], // brake to a standstill
+                Dynamics::Mpe => [0.0, 0.0],    // damping stops it
+            },
+            TargetBehaviour::Evade => {
+                let mut flee = DVec2::ZERO;
+                let mut nearest = f64::INFINITY;
+                for c in &self.world.movers[..N_CHASERS] {
+                    let d = me.pos - c.pos;
+                    let len2 = d.length_squared().max(1e-6);
+                    flee += d / len2; // sum of (p_t - p_i) / |p_t - p_i|^2
+                    nearest = nearest.min(len2.sqrt());
+                }
+                let mut dir = flee.normalize_or_zero() + self.repulsion(me.pos);
+                dir += DVec2::new(rng.normal(), rng.normal()) * task.evade.noise;
+                let frac = if nearest < task.evade.panic_range {
+                    1.0
+                } else {
+                    task.evade.cruise
+                };
+                self.steer(dir, frac)
+            }
+            TargetBehaviour::Random => {
+                self.walk_heading =
+                    wrap_angle(self.walk_heading + rng.normal() * task.walk_turn_noise);
+                let dir = DVec2::from_angle(self.walk_heading) + self.repulsion(me.pos);
+                self.walk_heading = dir.y.atan2(dir.x);
+                self.steer(dir, task.evade.cruise)
+            }
+        }
+    }
+
+    /// Push away from walls and obstacles closer than `repel_range`: `1/gap - 1/range` along
+    /// the outward normal, so it is zero at the range and grows as the gap closes.
+    fn repulsion(&self, p: DVec2) -> DVec2 {
+        let range = self.cfg.task.evade.repel_range;
+        let w = &self.world;
+        let r = w.cfg.target.radius;
+        let push = |gap: f64| 1.0 / gap.max(0.01) - 1.0 / range;
+        let mut f = DVec2::ZERO;
+        if range <= 0.0 {
+            return f;
+        }
+        for axis in 0..2 {
+            let x = p[axis];
+            let gap = w.cfg.arena_half - x.abs() - r;
+            if gap < range {
+                f[axis] -= x.signum() * push(gap);
+            }
+        }
+        for o in &w.obstacles {
+            let d = p - *o;
+            let gap = d.length() - w.cfg.obstacle_radius - r;
+            if gap < range {
+                f += d.normalize_or_zero() * push(gap);
+            }
+        }
+        f
+    }
+
+    /// The action that moves the target along `dir` at `frac` of its top speed.
+    fn steer(&self, dir: DVec2, frac: f64) -> [f64; 2] {
+        let w = &self.world;
+        let spec = w.cfg.target;
+        let me = w.movers[TARGET];
+        match w.cfg.dynamics {
+            Dynamics::Paper => {
+                let want = if dir == DVec2::ZERO {
+                    me.heading
+                } else {
+                    dir.y.atan2(dir.x)
+                };
+                let turn = wrap_angle(want - me.heading) / (spec.turn_rate * w.cfg.dt);
+                let dv = (frac * spec.max_speed - me.speed) / (spec.accel * w.cfg.dt);
+                [turn.clamp(-1.0, 1.0), dv.clamp(-1.0, 1.0)]
+            }
+            Dynamics::Mpe => {
+                let a = dir.normalize_or_zero() * frac;
+                [a.x, a.y]
+            }
+        }
+    }
+}

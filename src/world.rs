@@ -1,0 +1,244 @@
+//! Bodies and physics for both dynamics; no rewards, no task.
+//!
+//! The step is MPE's `World.step` pipeline: action forces, environment forces, integrate. Two
+//! dynamics share the bodies (SPEC 1.1):
+//!
+//! - `paper`, eq. 4: heading alpha and speed v per mover, `alpha += a0 * turn_rate * dt`,
+//!   `v = clamp(v + a1 * accel * dt, 0, max_speed)`, `p += v (cos alpha, sin alpha) dt`; then
+//!   obstacles and walls are solid: a mover that overlaps one is projected onto its surface.
+//! - `mpe`, MPE2's `core.World`: `p += v dt`, then `v = v (1 - damping) + F/m dt`, then |v| is
+//!   clipped to max_speed (PettingZoo PR #970's order). F is the action force `a * accel` plus
+//!   soft contacts between every pair of entities; obstacles never move; no walls.
+//!
+//! Entities are indexed as MPE2 orders them: chasers `0..3`, target `3`, obstacles `4..6`.
+//!
+//! ```
+//! use maddpg_e::config::WorldConfig;
+//! use maddpg_e::world::{World, TARGET};
+//! let mut w = World::new(WorldConfig::default());
+//! w.place_mover(TARGET, glam::DVec2::ZERO, 0.0, 0.0);
+//! w.step(&[[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 1.0]]);
+//! // eq. 4: v = 0 + 1 * 4.0 * 0.1 = 0.4, then x = 0.4 * 0.1.
+//! assert!((w.movers[TARGET].pos.x - 0.04).abs() < 1e-12);
+//! ```
+
+use glam::DVec2;
+
+use crate::config::{BodySpec, Dynamics, WorldConfig};
+
+/// Number of chasers (the paper's "agents").
+pub const N_CHASERS: usize = 3;
+/// Chasers plus the target.
+pub const N_MOVERS: usize = N_CHASERS + 1;
+/// Number of obstacles.
+pub const N_OBSTACLES: usize = 2;
+/// Every entity: movers, then obstacles.
+pub const N_ENTITIES: usize = N_MOVERS + N_OBSTACLES;
+/// Index of the target among the movers.
+pub const TARGET: usize = N_CHASERS;
+
+/// The state of one moving disc. In `paper` dynamics `heading` and `speed` are the state and
+/// `vel` is derived; in `mpe` dynamics `vel` is the state and the other two are derived.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Mover {
+    pub pos: DVec2,
+    pub vel: DVec2,
+    /// Radians in (-pi, pi].
+    pub heading: f64,
+    pub speed: f64,
+}
+
+/// What each mover touched during the last step.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Contacts {
+    /// Overlapped (mpe) or was pushed out of (paper) an obstacle.
+    pub obstacle: [bool; N_MOVERS],
+    /// Was stopped by a wall (paper only: mpe has no walls).
+    pub wall: [bool; N_MOVERS],
+}
+
+/// The arena: movers, static obstacles and the constants that move them.
+#[derive(Clone, Debug)]
+pub struct World {
+    pub cfg: WorldConfig,
+    pub movers: [Mover; N_MOVERS],
+    pub obstacles: [DVec2; N_OBSTACLES],
+    pub contacts: Contacts,
+}
+
+/// Wraps an angle to (-pi, pi].
+pub fn wrap_angle(a: f64) -> f64 {
+    use std::f64::consts::{PI, TAU};
+    a - TAU * ((a - PI) / TAU).ceil()
+}
+
+/// `log(1 + e^x)` as numpy's `logaddexp(0, x)` computes it.
+fn logaddexp0(x: f64) -> f64 {
+    x.max(0.0) + (-x.abs()).exp().ln_1p()
+}
+
+impl World {
+    /// A world with every body at the origin, at rest.
+    pub fn new(cfg: WorldConfig) -> World {
+        World {
+            cfg,
+            movers: [Mover::default(); N_MOVERS],
+            obstacles: [DVec2::ZERO; N_OBSTACLES],
+            contacts: Contacts::default(),
+        }
+    }
+
+    /// The size and limits of mover `i`.
+    pub fn spec(&self, i: usize) -> &BodySpec {
+        if i == TARGET {
+            &self.cfg.target
+        } else {
+            &self.cfg.chaser
+        }
+    }
+
+    /// Radius of entity `e` (movers, then obstacles).
+    pub fn radius(&self, e: usize) -> f64 {
+        if e < N_MOVERS {
+            self.spec(e).radius
+        } else {
+            self.cfg.obstacle_radius
+        }
+    }
+
+    /// Position of entity `e` (movers, then obstacles).
+    pub fn position(&self, e: usize) -> DVec2 {
+        if e < N_MOVERS {
+            self.movers[e].pos
+        } else {
+            self.obstacles[e - N_MOVERS]
+        }
+    }
+
+    /// Puts mover `i` at `pos`, heading `heading`, moving at `speed` along it.
+    pub fn place_mover(&mut self, i: usize, pos: DVec2, heading: f64, speed: f64) {
+        let heading = wrap_angle(heading);
+        self.movers[i] = Mover {
+            pos,
+            vel: speed * DVec2::from_angle(heading),
+            heading,
+            speed,
+        };
+    }
+
+    /// Puts mover `i` at `pos` with velocity `vel` (heading along it; 0 when at rest).
+    pub fn place_mover_vel(&mut self, i: usize, pos: DVec2, vel: DVec2) {
+        let speed = vel.length();
+        let heading = if speed > 0.0 { vel.y.atan2(vel.x) } else { 0.0 };
+        self.movers[i] = Mover {
+            pos,
+            vel,
+            heading,
+            speed,
+        };
+    }
+
+    /// Advances one step of `dt` under `actions`, one per mover, each in [-1, 1]^2
+    /// (paper: steer and throttle; mpe: the force direction).
+    pub fn step(&mut self, actions: &[[f64; 2]; N_MOVERS]) {
+        self.contacts = Contacts::default();
+        match self.cfg.dynamics {
+            Dynamics::Paper => self.step_paper(actions),
+            Dynamics::Mpe => self.step_mpe(actions),
+        }
+    }
+
+    /// Eq. 4, then solid obstacles and walls.
+    fn step_paper(&mut self, actions: &[[f64; 2]; N_MOVERS]) {
+        let dt = self.cfg.dt;
+        for (i, a) in actions.iter().enumerate() {
+            let spec = *self.spec(i);
+            let m = &mut self.movers[i];
+            // eq. 4: turn, accelerate (clamped to [0, max_speed]), move along the heading.
+            m.heading = wrap_angle(m.heading + a[0] * spec.turn_rate * dt);
+            m.speed = (m.speed + a[1] * spec.accel * dt).clamp(0.0, spec.max_speed);
+            let dir = DVec2::from_angle(m.heading);
+            m.pos += m.speed * dir * dt;
+            m.vel = m.speed * dir;
+            self.resolve_solids(i);
+        }
+    }
+
+    /// Projects mover `i` out of the obstacles, then inside the walls (the walls win).
+    fn resolve_solids(&mut self, i: usize) {
+        let r = self.spec(i).radius;
+        let reach = r + self.cfg.obstacle_radius;
+        let heading = self.movers[i].heading;
+        for o in self.obstacles {
+            let d = self.movers[i].pos - o;
+            let dist = d.length();
+            if dist < reach {
+                // A centre exactly on the obstacle's is pushed back along its own heading.
+                let n = if dist > 0.0 {
+                    d / dist
+                } else {
+                    -DVec2::from_angle(heading)
+                };
+                self.movers[i].pos = o + n * reach;
+                self.contacts.obstacle[i] = true;
+            }
+        }
+        let lim = self.cfg.arena_half - r;
+        let p = self.movers[i].pos;
+        let clamped = p.clamp(DVec2::splat(-lim), DVec2::splat(lim));
+        if clamped != p {
+            self.movers[i].pos = clamped;
+            self.contacts.wall[i] = true;
+        }
+    }
+
+    /// MPE2's `World.step`: action forces, contact forces, integrate.
+    fn step_mpe(&mut self, actions: &[[f64; 2]; N_MOVERS]) {
+        let mpe = self.cfg.mpe;
+        // apply_action_force: u = a * accel (MPE2 `_set_action`'s sensitivity).
+        let mut force = [DVec2::ZERO; N_ENTITIES];
+        for (i, a) in actions.iter().enumerate() {
+            force[i] = DVec2::new(a[0], a[1]) * self.spec(i).accel;
+        }
+        // apply_environment_force: a soft contact between every pair, in MPE2's pair order.
+        for a in 0..N_ENTITIES {
+            for b in a + 1..N_ENTITIES {
+                let delta = self.position(a) - self.position(b);
+                let dist = delta.length();
+                if dist == 0.0 {
+                    continue; // MPE2 divides by zero here; we leave coincident centres be.
+                }
+                let dmin = self.radius(a) + self.radius(b);
+                let k = mpe.contact_margin;
+                let penetration = logaddexp0(-(dist - dmin) / k) * k;
+                let f = mpe.contact_force * delta / dist * penetration;
+                force[a] += f;
+                force[b] -= f;
+            }
+        }
+        // integrate_state, in PettingZoo PR #970's order.
+        let dt = self.cfg.dt;
+        for (i, f) in force.iter().enumerate().take(N_MOVERS) {
+            let max_speed = self.spec(i).max_speed;
+            let m = &mut self.movers[i];
+            m.pos += m.vel * dt;
+            m.vel *= 1.0 - mpe.damping;
+            m.vel += *f / mpe.mass * dt;
+            let speed = m.vel.length();
+            if speed > max_speed {
+                m.vel = m.vel / speed * max_speed;
+            }
+            m.speed = m.vel.length();
+            if m.speed > 0.0 {
+                m.heading = m.vel.y.atan2(m.vel.x);
+            }
+        }
+        for i in 0..N_MOVERS {
+            let reach = self.radius(i) + self.cfg.obstacle_radius;
+            self.contacts.obstacle[i] = self
+                .obstacles
+                .iter()
+                .any(|o| self.movers[i].pos.distance(*o) < reach);
+        }
+    }
+}

@@ -10,7 +10,7 @@
 //! let err = Config::from_json(r#"{"emotion": {"phi": 1.5}}"#).unwrap_err();
 //! assert!(err.to_string().contains("emotion.phi = 1.5 is outside [0, 1]"));
 //! let err = Config::from_json(r#"{"world": {"dynamcs": "mpe"}}"#).unwrap_err();
-//! assert!(err.to_string().contains("world: unknown field `dynamcs`"));
+//! assert!(err.to_string().contains("world.dynamcs: unknown field `dynamcs`"));
 //! ```
 
 use serde::{Deserialize, Serialize};
@@ -172,6 +172,8 @@ pub struct EvadeConfig {
     pub noise: f64,
     /// Speed when no chaser is near, as a fraction of max speed.
     pub cruise: f64,
+    /// How far ahead the target checks that its way is clear of walls and obstacles (0: off).
+    pub lookahead: f64,
 }
 
 impl Default for EvadeConfig {
@@ -181,6 +183,7 @@ impl Default for EvadeConfig {
             repel_range: 0.3,
             noise: 0.2,
             cruise: 0.5,
+            lookahead: 0.3,
         }
     }
 }
@@ -455,6 +458,7 @@ impl Config {
         );
         c.range("task.evade.noise", t.evade.noise, 0.0, 2.0, false);
         c.range("task.evade.cruise", t.evade.cruise, 0.0, 1.0, false);
+        c.range("task.evade.lookahead", t.evade.lookahead, 0.0, 2.0, false);
         c.range("task.walk_turn_noise", t.walk_turn_noise, 0.0, 10.0, false);
 
         let r = &self.reward;

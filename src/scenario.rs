@@ -328,6 +328,7 @@ impl Scenario {
                 }
                 let mut dir = flee.normalize_or_zero() + self.repulsion(me.pos);
                 dir += DVec2::new(rng.normal(), rng.normal()) * task.evade.noise;
+                let dir = self.avoid_traps(me.pos, dir);
                 let frac = if nearest < task.evade.panic_range {
                     1.0
                 } else {
@@ -343,6 +344,50 @@ impl Scenario {
                 self.steer(dir, task.evade.cruise)
             }
         }
+    }
+
+    /// Where to run: of 16 headings, the one whose point `lookahead` ahead is farthest from the
+    /// nearest chaser and clear of walls and obstacles, with the wanted direction `dir` (SPEC
+    /// 1.3's flee-plus-repulsion sum) as a tie-breaker. The sum alone can balance in a corner
+    /// pocket, where a lone chaser then catches the target; SPEC 1.3 wants the team, not one
+    /// chaser, to corner it.
+    fn avoid_traps(&self, p: DVec2, dir: DVec2) -> DVec2 {
+        const HEADINGS: usize = 16;
+        let w = &self.world;
+        let look = self.cfg.task.evade.lookahead;
+        let r = w.cfg.target.radius;
+        let want = dir.normalize_or_zero();
+        if look <= 0.0 {
+            return dir;
+        }
+        let blocked = |q: DVec2| {
+            let lim = w.cfg.arena_half - r;
+            let wall = (q.x.abs() - lim).max(q.y.abs() - lim).max(0.0);
+            let obstacle = w
+                .obstacles
+                .iter()
+                .map(|o| (w.cfg.obstacle_radius + r - q.distance(*o)).max(0.0))
+                .fold(0.0, f64::max);
+            wall + obstacle
+        };
+        let room = |q: DVec2| {
+            w.movers[..N_CHASERS]
+                .iter()
+                .map(|c| q.distance(c.pos))
+                .fold(f64::INFINITY, f64::min)
+        };
+        let mut best = (f64::NEG_INFINITY, want);
+        for k in 0..HEADINGS {
+            let u = DVec2::from_angle(std::f64::consts::TAU * k as f64 / HEADINGS as f64);
+            let q = p + u * look;
+            // Room from the chasers, a little agreement with the wanted direction, and a steep
+            // cost per unit of overlap with a wall or an obstacle.
+            let score = room(q) + 0.3 * u.dot(want) - 20.0 * blocked(q);
+            if score > best.0 {
+                best = (score, u);
+            }
+        }
+        best.1
     }
 
     /// Push away from walls and obstacles closer than `repel_range`: `1/gap - 1/range` along

@@ -16,6 +16,7 @@
 //! use maddpg_e::config::WorldConfig;
 //! use maddpg_e::world::{World, TARGET};
 //! let mut w = World::new(WorldConfig::default());
+//! w.obstacles = [glam::DVec2::new(0.5, 0.5), glam::DVec2::new(-0.5, 0.5)];
 //! w.place_mover(TARGET, glam::DVec2::ZERO, 0.0, 0.0);
 //! w.step(&[[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 1.0]]);
 //! // eq. 4: v = 0 + 1 * 4.0 * 0.1 = 0.4, then x = 0.4 * 0.1.
@@ -78,7 +79,7 @@ fn logaddexp0(x: f64) -> f64 {
 }
 
 impl World {
-    /// A world with every body at the origin, at rest.
+    /// A world with every body at the origin, at rest (place them before stepping).
     pub fn new(cfg: WorldConfig) -> World {
         World {
             cfg,

@@ -1,0 +1,72 @@
+# The two commands: `make serve` (build everything, serve the playground on localhost) and
+# `make test` (every test). Both install what is missing and skip what is there.
+
+SHELL := bash
+.SHELLFLAGS := -eu -o pipefail -c
+export PATH := $(HOME)/.cargo/bin:$(PATH)
+PORT ?= 8080
+
+# wasm-pack and wasm-bindgen-test-runner must match the wasm-bindgen pinned in Cargo.toml.
+WASM_BINDGEN_VERSION := $(shell sed -n 's/^wasm-bindgen = "=\(.*\)"/\1/p' Cargo.toml)
+WASM_PACK_VERSION := 0.15.1
+MPE2_VERSION := 1.1.1
+VENV := target/mpe2-venv
+PY := $(VENV)/bin/python
+
+.PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm \
+        mpe2-fixtures bench-env clean-tools
+
+serve: tools pkg
+	cd www && npx vite --port $(PORT)
+
+test: tools mpe2-fixtures check-fmt test-rust test-wasm
+	@echo "make test: all tiers passed"
+
+# --- installs (idempotent, quick when present) -------------------------------------------
+tools: tools-rust tools-node
+
+tools-rust:
+	@rustup target list --installed | grep -qx wasm32-unknown-unknown \
+	  || rustup target add wasm32-unknown-unknown
+	@wasm-bindgen --version 2>/dev/null | grep -qF "$(WASM_BINDGEN_VERSION)" \
+	  || cargo install --locked wasm-bindgen-cli --version $(WASM_BINDGEN_VERSION)
+	@wasm-pack --version 2>/dev/null | grep -qF "$(WASM_PACK_VERSION)" \
+	  || cargo install --locked wasm-pack --version $(WASM_PACK_VERSION)
+
+tools-node: www/node_modules/.package-lock.json
+
+www/node_modules/.package-lock.json: www/package.json www/package-lock.json
+	cd www && npm ci --no-audit --no-fund
+	@touch $@
+
+$(VENV)/.installed:
+	python3 -m venv $(VENV)
+	$(PY) -m pip install --quiet --disable-pip-version-check mpe2==$(MPE2_VERSION)
+	@touch $@
+
+# --- builds --------------------------------------------------------------------------------
+pkg: tools-rust
+	wasm-pack build --release --target web --out-dir pkg
+
+dist: tools pkg
+	cd www && npx vite build
+
+# --- tests ---------------------------------------------------------------------------------
+# The real MPE2 is the oracle: regenerate its fixtures before the Rust tests compare with them.
+mpe2-fixtures: $(VENV)/.installed
+	$(PY) tests/python/mpe2_oracle.py tests/fixtures/mpe2/cases.json
+
+check-fmt:
+	cargo fmt --check
+
+test-rust:
+	RAYON_NUM_THREADS=1 cargo test --no-fail-fast
+
+test-wasm: tools-rust
+	wasm-pack test --node
+
+# --- benchmarks ----------------------------------------------------------------------------
+bench-env: $(VENV)/.installed
+	@$(PY) tests/python/mpe2_bench.py 20000 | tee target/bench-mpe2.json
+	@cargo run --release --quiet --bin maddpg-e -- bench-env --steps 5000000 | tee target/bench-ours.json
+	@$(PY) -c 'import json; a = json.load(open("target/bench-mpe2.json")); b = json.load(open("target/bench-ours.json")); print(f"ratio: {b["steps_per_second"] / a["steps_per_second"]:.0f}x MPE2")'

@@ -1,0 +1,78 @@
+//! Config from JSON: defaults, partial overrides, and refusals that name the field.
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+use maddpg_e::config::{Config, Dynamics, Start};
+
+fn err(json: &str) -> String {
+    Config::from_json(json).unwrap_err().to_string()
+}
+
+#[test]
+fn defaults_are_the_spec() {
+    let c = Config::from_json("{}").unwrap();
+    assert_eq!(c, Config::default());
+    assert_eq!(c.world.dynamics, Dynamics::Paper);
+    assert_eq!((c.world.dt, c.task.episode_len), (0.1, 50));
+    assert_eq!(
+        (c.world.chaser.radius, c.world.target.max_speed),
+        (0.075, 1.3)
+    );
+    assert_eq!(
+        (c.emotion.phi, c.emotion.delta, c.emotion.omega, c.emotion.k),
+        (1.0, 0.5, 0.5, 0.5)
+    );
+    assert_eq!((c.emotion.rho_min, c.emotion.rho_max), (-1.0, 2.0));
+    assert_eq!(c.reward.lambda, 0.1);
+}
+
+#[test]
+fn partial_json_overrides_only_what_it_names() {
+    let c = Config::from_json(r#"{"world": {"dynamics": "mpe"}, "task": {"start": "random"}}"#)
+        .unwrap();
+    assert_eq!(c.world.dynamics, Dynamics::Mpe);
+    assert_eq!(c.task.start, Start::Random);
+    assert_eq!(c.world.dt, 0.1);
+}
+
+#[test]
+fn out_of_range_names_field_and_range() {
+    assert!(err(r#"{"emotion": {"phi": 1.5}}"#).contains("emotion.phi = 1.5 is outside [0, 1]"));
+    assert!(err(r#"{"emotion": {"k": -0.1}}"#).contains("emotion.k = -0.1 is outside [0, 1]"));
+    assert!(err(r#"{"task": {"episode_len": 0}}"#)
+        .contains("task.episode_len = 0 is outside [1, 10000]"));
+    assert!(err(r#"{"world": {"dt": 0}}"#).contains("world.dt = 0 is outside (0, 1]"));
+    let both = err(r#"{"emotion": {"rho_min": 3, "rho_max": 2}}"#);
+    assert!(
+        both.contains("emotion.rho_min = 3 must be below emotion.rho_max = 2"),
+        "{both}"
+    );
+    // Every bad field is listed, not just the first.
+    let many = err(r#"{"emotion": {"phi": 2, "omega": 2}}"#);
+    assert!(
+        many.contains("emotion.phi") && many.contains("emotion.omega"),
+        "{many}"
+    );
+}
+
+#[test]
+fn wrong_type_unknown_field_and_bad_variant_name_the_path() {
+    let e = err(r#"{"emotion": {"phi": "high"}}"#);
+    assert!(
+        e.contains("emotion.phi") && e.contains("invalid type"),
+        "{e}"
+    );
+    let e = err(r#"{"emotion": {"ph": 1}}"#);
+    assert!(
+        e.contains("emotion") && e.contains("unknown field `ph`"),
+        "{e}"
+    );
+    let e = err(r#"{"world": {"dynamics": "newton"}}"#);
+    assert!(
+        e.contains("world.dynamics") && e.contains("unknown variant `newton`"),
+        "{e}"
+    );
+    let e = err(r#"{"emotion": "#);
+    assert!(e.starts_with("invalid config"), "{e}");
+}

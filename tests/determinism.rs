@@ -1,0 +1,125 @@
+//! Same seed and config, the same trajectory bit for bit; random starts never overlap.
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+use maddpg_e::config::{Config, Dynamics, Start, TargetBehaviour};
+use maddpg_e::obs::{observe, OBS_DIM};
+use maddpg_e::rng::Rng;
+use maddpg_e::scenario::Scenario;
+
+/// Positions, observations and rewards of `episodes` episodes with random chaser actions.
+fn trajectory(cfg: &Config, seed: u64, episodes: usize) -> Vec<f64> {
+    let mut rng = Rng::new(seed);
+    let mut sc = Scenario::new(cfg);
+    let mut obs = vec![0.0f32; 3 * OBS_DIM];
+    let mut trace = Vec::new();
+    for _ in 0..episodes {
+        sc.reset(&mut rng);
+        loop {
+            let a = std::array::from_fn(|_| [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)]);
+            let out = sc.step(&a, None, &mut rng);
+            observe(&sc, &mut obs);
+            trace.extend(sc.world.movers.iter().flat_map(|m| [m.pos.x, m.pos.y]));
+            trace.extend(obs.iter().map(|&x| x as f64));
+            trace.extend(out.rewards.iter().map(|r| r.extrinsic()));
+            if out.terminated || out.truncated {
+                break;
+            }
+        }
+    }
+    trace
+}
+
+fn configs() -> Vec<Config> {
+    let mut out = Vec::new();
+    for dynamics in [Dynamics::Paper, Dynamics::Mpe] {
+        for target in [TargetBehaviour::Evade, TargetBehaviour::Random] {
+            let mut c = Config::default();
+            c.world.dynamics = dynamics;
+            c.task.target = target;
+            c.task.start = Start::Random;
+            out.push(c);
+        }
+    }
+    out
+}
+
+#[test]
+fn same_seed_same_trajectory() {
+    for cfg in configs() {
+        let a = trajectory(&cfg, 42, 4);
+        let b = trajectory(&cfg, 42, 4);
+        assert!(a.len() > 100);
+        // Bit for bit, not approximately.
+        assert!(a.iter().zip(&b).all(|(x, y)| x.to_bits() == y.to_bits()));
+        let c = trajectory(&cfg, 43, 4);
+        assert_ne!(a, c, "another seed gives another run");
+    }
+}
+
+#[test]
+fn random_starts_do_not_overlap_and_stay_in_their_boxes() {
+    let mut cfg = Config::default();
+    cfg.task.start = Start::Random;
+    let mut sc = Scenario::new(&cfg);
+    let mut rng = Rng::new(5);
+    for _ in 0..200 {
+        sc.reset(&mut rng);
+        let w = &sc.world;
+        for a in 0..6 {
+            let p = w.position(a);
+            let b = if a < 4 { 0.9 } else { 0.7 };
+            assert!(p.x.abs() <= b && p.y.abs() <= b, "entity {a} at {p}");
+            for b in a + 1..6 {
+                let gap = p.distance(w.position(b)) - w.radius(a) - w.radius(b);
+                assert!(gap >= 0.0, "entities {a} and {b} overlap by {}", -gap);
+            }
+        }
+    }
+}
+
+#[test]
+fn fixed_starts_are_table3() {
+    let mut cfg = Config::default();
+    let mut rng = Rng::new(0);
+    cfg.task.start = Start::Fixed2;
+    let mut sc = Scenario::new(&cfg);
+    sc.reset(&mut rng);
+    assert_eq!(sc.world.movers[0].pos, glam::DVec2::new(0.45, -0.15));
+    assert_eq!(sc.world.movers[3].pos, glam::DVec2::new(0.65, 0.0));
+    assert_eq!(sc.world.obstacles[1], glam::DVec2::new(0.40, -0.55));
+}
+
+#[test]
+fn evading_target_flees_and_outruns_a_lone_chaser() {
+    // One chaser drives straight at the target for a whole episode; the other two sit in the
+    // far corners. The faster target keeps away from it, walls and obstacles included.
+    let mut cfg = Config::default();
+    cfg.task.criterion = maddpg_e::config::Criterion::Touch;
+    let v = glam::DVec2::new;
+    let start = maddpg_e::scenario::StartState {
+        chasers: [v(-0.5, 0.0), v(-0.9, 0.9), v(-0.9, -0.9)],
+        target: v(0.0, 0.0),
+        obstacles: [v(0.5, 0.5), v(0.4, -0.5)],
+    };
+    for seed in 0..5 {
+        let mut rng = Rng::new(seed);
+        let mut sc = Scenario::new(&cfg);
+        sc.reset_to(&start, &[0.0; 4]);
+        let mut min_d = f64::INFINITY;
+        for _ in 0..50 {
+            let me = sc.world.movers[0];
+            let to = sc.world.movers[3].pos - me.pos;
+            let turn = maddpg_e::world::wrap_angle(to.y.atan2(to.x) - me.heading) / 0.5;
+            let a = [[turn.clamp(-1.0, 1.0), 1.0], [0.0, 0.0], [0.0, 0.0]];
+            let out = sc.step(&a, None, &mut rng);
+            min_d = min_d.min(sc.world.movers[0].pos.distance(sc.world.movers[3].pos));
+            assert!(
+                !out.terminated,
+                "seed {seed}: a lone chaser touched the evading target"
+            );
+        }
+        assert!(min_d > 0.125, "seed {seed}: min distance {min_d}");
+    }
+}

@@ -64,8 +64,8 @@ pub fn observe(sc: &Scenario, out: &mut [f32]) {
         let me = w.movers[i];
         let o = &mut out[i * OBS_DIM..(i + 1) * OBS_DIM];
         let mut put = |k: usize, v: f64| o[k] = v as f32;
-        put(0, me.heading.cos());
-        put(1, me.heading.sin());
+        put(0, me.dir.x);
+        put(1, me.dir.y);
         put(2, me.speed / max_speed);
         put(3, me.pos.x);
         put(4, me.pos.y);

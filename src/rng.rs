@@ -17,7 +17,7 @@ use rand::{Rng as _, RngCore, SeedableRng};
 #[derive(Clone, Debug)]
 pub struct Rng {
     inner: StdRng,
-    /// Box-Muller makes normals in pairs; the second waits here.
+    /// The polar method makes normals in pairs; the second waits here.
     spare: Option<f64>,
 }
 
@@ -45,18 +45,21 @@ impl Rng {
         self.inner.next_u64()
     }
 
-    /// Standard normal, by the Box-Muller transform.
+    /// Standard normal, by Marsaglia's polar method (Box-Muller without the trigonometry).
     pub fn normal(&mut self) -> f64 {
         if let Some(z) = self.spare.take() {
             return z;
         }
-        // 1 - u keeps the logarithm's argument in (0, 1].
-        let u1 = 1.0 - self.inner.random::<f64>();
-        let u2 = self.inner.random::<f64>();
-        let r = (-2.0 * u1.ln()).sqrt();
-        let theta = std::f64::consts::TAU * u2;
-        self.spare = Some(r * theta.sin());
-        r * theta.cos()
+        loop {
+            let u = 2.0 * self.inner.random::<f64>() - 1.0;
+            let v = 2.0 * self.inner.random::<f64>() - 1.0;
+            let s = u * u + v * v;
+            if s > 0.0 && s < 1.0 {
+                let m = (-2.0 * s.ln() / s).sqrt();
+                self.spare = Some(v * m);
+                return u * m;
+            }
+        }
     }
 
     /// Fills `out` with `N(0, std^2)` draws, as `f32` (network initialisation, noise).

@@ -163,7 +163,12 @@ pub struct Scenario {
     pub tally: EpisodeTally,
     /// The `random` target's wandering heading.
     walk_heading: f64,
+    /// The evading target's candidate directions, computed once.
+    headings: [DVec2; EVADE_HEADINGS],
 }
+
+/// How many directions the evading target considers.
+const EVADE_HEADINGS: usize = 16;
 
 impl Scenario {
     /// A scenario for `cfg` (assumed validated), at the origin until [`Scenario::reset`].
@@ -174,6 +179,9 @@ impl Scenario {
             t: 0,
             tally: EpisodeTally::default(),
             walk_heading: 0.0,
+            headings: std::array::from_fn(|k| {
+                DVec2::from_angle(std::f64::consts::TAU * k as f64 / EVADE_HEADINGS as f64)
+            }),
         }
     }
 
@@ -352,7 +360,6 @@ impl Scenario {
     /// pocket, where a lone chaser then catches the target; SPEC 1.3 wants the team, not one
     /// chaser, to corner it.
     fn avoid_traps(&self, p: DVec2, dir: DVec2) -> DVec2 {
-        const HEADINGS: usize = 16;
         let w = &self.world;
         let look = self.cfg.task.evade.lookahead;
         let r = w.cfg.target.radius;
@@ -360,29 +367,30 @@ impl Scenario {
         if look <= 0.0 {
             return dir;
         }
-        let blocked = |q: DVec2| {
-            let lim = w.cfg.arena_half - r;
-            let wall = (q.x.abs() - lim).max(q.y.abs() - lim).max(0.0);
-            let obstacle = w
-                .obstacles
-                .iter()
-                .map(|o| (w.cfg.obstacle_radius + r - q.distance(*o)).max(0.0))
-                .fold(0.0, f64::max);
-            wall + obstacle
-        };
-        let room = |q: DVec2| {
-            w.movers[..N_CHASERS]
-                .iter()
-                .map(|c| q.distance(c.pos))
-                .fold(f64::INFINITY, f64::min)
-        };
+        let reach = w.cfg.obstacle_radius + r;
+        let lim = w.cfg.arena_half - r;
+        // |p + L u - c|^2 = |p - c|^2 + 2 L u.(p - c) + L^2: the offsets are computed once and
+        // each heading costs a dot product per body.
+        let chasers: [DVec2; N_CHASERS] = std::array::from_fn(|i| p - w.movers[i].pos);
+        let obstacles: [DVec2; N_OBSTACLES] = std::array::from_fn(|j| p - w.obstacles[j]);
+        let sq = |d: DVec2, u: DVec2| d.length_squared() + 2.0 * look * u.dot(d) + look * look;
         let mut best = (f64::NEG_INFINITY, want);
-        for k in 0..HEADINGS {
-            let u = DVec2::from_angle(std::f64::consts::TAU * k as f64 / HEADINGS as f64);
+        for &u in &self.headings {
             let q = p + u * look;
-            // Room from the chasers, a little agreement with the wanted direction, and a steep
-            // cost per unit of overlap with a wall or an obstacle.
-            let score = room(q) + 0.3 * u.dot(want) - 20.0 * blocked(q);
+            // Overlap with a wall or an obstacle, at a steep cost per unit.
+            let mut blocked = (q.x.abs() - lim).max(q.y.abs() - lim).max(0.0);
+            for d in &obstacles {
+                let d2 = sq(*d, u);
+                if d2 < reach * reach {
+                    blocked = blocked.max(reach - d2.max(0.0).sqrt());
+                }
+            }
+            // Room from the nearest chaser, and a little agreement with the wanted direction.
+            let room2 = chasers
+                .iter()
+                .map(|d| sq(*d, u))
+                .fold(f64::INFINITY, f64::min);
+            let score = room2.max(0.0).sqrt() + 0.3 * u.dot(want) - 20.0 * blocked;
             if score > best.0 {
                 best = (score, u);
             }

@@ -46,6 +46,8 @@ pub struct Mover {
     pub vel: DVec2,
     /// Radians in (-pi, pi].
     pub heading: f64,
+    /// (cos, sin) of the heading, kept beside it so that observers need no trigonometry.
+    pub dir: DVec2,
     pub speed: f64,
 }
 
@@ -83,7 +85,10 @@ impl World {
     pub fn new(cfg: WorldConfig) -> World {
         World {
             cfg,
-            movers: [Mover::default(); N_MOVERS],
+            movers: [Mover {
+                dir: DVec2::X,
+                ..Mover::default()
+            }; N_MOVERS],
             obstacles: [DVec2::ZERO; N_OBSTACLES],
             contacts: Contacts::default(),
         }
@@ -119,10 +124,12 @@ impl World {
     /// Puts mover `i` at `pos`, heading `heading`, moving at `speed` along it.
     pub fn place_mover(&mut self, i: usize, pos: DVec2, heading: f64, speed: f64) {
         let heading = wrap_angle(heading);
+        let dir = DVec2::from_angle(heading);
         self.movers[i] = Mover {
             pos,
-            vel: speed * DVec2::from_angle(heading),
+            vel: speed * dir,
             heading,
+            dir,
             speed,
         };
     }
@@ -130,11 +137,16 @@ impl World {
     /// Puts mover `i` at `pos` with velocity `vel` (heading along it; 0 when at rest).
     pub fn place_mover_vel(&mut self, i: usize, pos: DVec2, vel: DVec2) {
         let speed = vel.length();
-        let heading = if speed > 0.0 { vel.y.atan2(vel.x) } else { 0.0 };
+        let (heading, dir) = if speed > 0.0 {
+            (vel.y.atan2(vel.x), vel / speed)
+        } else {
+            (0.0, DVec2::X)
+        };
         self.movers[i] = Mover {
             pos,
             vel,
             heading,
+            dir,
             speed,
         };
     }
@@ -158,9 +170,9 @@ impl World {
             // eq. 4: turn, accelerate (clamped to [0, max_speed]), move along the heading.
             m.heading = wrap_angle(m.heading + a[0] * spec.turn_rate * dt);
             m.speed = (m.speed + a[1] * spec.accel * dt).clamp(0.0, spec.max_speed);
-            let dir = DVec2::from_angle(m.heading);
-            m.pos += m.speed * dir * dt;
-            m.vel = m.speed * dir;
+            m.dir = DVec2::from_angle(m.heading);
+            m.pos += m.speed * m.dir * dt;
+            m.vel = m.speed * m.dir;
             self.resolve_solids(i);
         }
     }
@@ -169,17 +181,13 @@ impl World {
     fn resolve_solids(&mut self, i: usize) {
         let r = self.spec(i).radius;
         let reach = r + self.cfg.obstacle_radius;
-        let heading = self.movers[i].heading;
+        let heading_dir = self.movers[i].dir;
         for o in self.obstacles {
             let d = self.movers[i].pos - o;
             let dist = d.length();
             if dist < reach {
                 // A centre exactly on the obstacle's is pushed back along its own heading.
-                let n = if dist > 0.0 {
-                    d / dist
-                } else {
-                    -DVec2::from_angle(heading)
-                };
+                let n = if dist > 0.0 { d / dist } else { -heading_dir };
                 self.movers[i].pos = o + n * reach;
                 self.contacts.obstacle[i] = true;
             }
@@ -232,6 +240,7 @@ impl World {
             m.speed = m.vel.length();
             if m.speed > 0.0 {
                 m.heading = m.vel.y.atan2(m.vel.x);
+                m.dir = m.vel / m.speed;
             }
         }
         for i in 0..N_MOVERS {

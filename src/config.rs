@@ -17,7 +17,8 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::{from_json_with_path, Error, Result};
 
-/// The whole configuration: the world, the task on it, its rewards and the emotion module.
+/// The whole configuration: the world, the task on it, its rewards, the emotion module and
+/// the learners. `Default` is the `paper` preset.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct Config {
@@ -25,7 +26,168 @@ pub struct Config {
     pub task: TaskConfig,
     pub reward: RewardConfig,
     pub emotion: EmotionConfig,
+    pub train: TrainConfig,
 }
+
+/// Which learner (SPEC 4).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub enum Algorithm {
+    /// MADDPG (Lowe et al. 2017) on the extrinsic reward.
+    #[serde(rename = "maddpg")]
+    Maddpg,
+    /// MADDPG plus Pathak's intrinsic curiosity module per chaser.
+    #[serde(rename = "maddpg-icm")]
+    MaddpgIcm,
+    /// MADDPG plus the emotion reward of eq. 13: the paper's algorithm.
+    #[default]
+    #[serde(rename = "maddpg-e")]
+    MaddpgE,
+}
+
+impl Algorithm {
+    /// The name used in configs, the CLI and the metrics.
+    pub fn name(self) -> &'static str {
+        match self {
+            Algorithm::Maddpg => "maddpg",
+            Algorithm::MaddpgIcm => "maddpg-icm",
+            Algorithm::MaddpgE => "maddpg-e",
+        }
+    }
+
+    /// Parses a name as [`Algorithm::name`] writes it.
+    pub fn parse(name: &str) -> Result<Algorithm> {
+        match name {
+            "maddpg" => Ok(Algorithm::Maddpg),
+            "maddpg-icm" => Ok(Algorithm::MaddpgIcm),
+            "maddpg-e" => Ok(Algorithm::MaddpgE),
+            other => Err(Error::Config(format!(
+                "algorithm = {other} is not one of maddpg, maddpg-icm, maddpg-e"
+            ))),
+        }
+    }
+}
+
+impl Start {
+    /// The name used in configs, the CLI and the metrics (the paper's experiment).
+    pub fn name(self) -> &'static str {
+        match self {
+            Start::Fixed1 => "fixed1",
+            Start::Fixed2 => "fixed2",
+            Start::Random => "random",
+        }
+    }
+
+    /// Parses a name as [`Start::name`] writes it.
+    pub fn parse(name: &str) -> Result<Start> {
+        match name {
+            "fixed1" => Ok(Start::Fixed1),
+            "fixed2" => Ok(Start::Fixed2),
+            "random" => Ok(Start::Random),
+            other => Err(Error::Config(format!(
+                "experiment = {other} is not one of fixed1, fixed2, random"
+            ))),
+        }
+    }
+}
+
+/// Pathak et al.'s intrinsic curiosity module, one per chaser on its own observation (SPEC 4).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct IcmConfig {
+    /// Scale of the bonus `eta * 0.5 |f(phi(o), a) - phi(o')|^2`; ours, chosen so that the
+    /// bonus starts near the size of the -0.1 d distance term (SPEC 4 leaves it to tuning).
+    pub eta: f64,
+    /// Weight of the forward loss: (1 - beta) L_inv + beta L_fwd; Pathak et al.: 0.2.
+    pub beta: f64,
+    /// Adam learning rate of the module; Pathak et al.: 1e-3.
+    pub lr: f64,
+    /// Size of the feature phi(o); SPEC 4: 32.
+    pub feature: usize,
+    /// Hidden width of the encoder, inverse and forward models; SPEC 4: 64.
+    pub hidden: usize,
+}
+
+impl Default for IcmConfig {
+    fn default() -> Self {
+        IcmConfig {
+            eta: 0.1,
+            beta: 0.2,
+            lr: 1e-3,
+            feature: 32,
+            hidden: 64,
+        }
+    }
+}
+
+/// The learners' hyperparameters (SPEC 4; the paper's Table 2 where it has them).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TrainConfig {
+    /// MADDPG, MADDPG-ICM or MADDPG-E.
+    pub algorithm: Algorithm,
+    /// Seed of the one RNG: weights, noise, replay sampling, random starts, the target's noise.
+    pub seed: u64,
+    /// Episodes to train; Table 2: 30,000.
+    pub episodes: usize,
+    /// Discount factor gamma; Table 2: 0.98.
+    pub gamma: f64,
+    /// Actor learning rate; Table 2: 0.01.
+    pub actor_lr: f64,
+    /// Critic learning rate; Table 2: 0.01.
+    pub critic_lr: f64,
+    /// Minibatch size; Table 2: 1024.
+    pub batch_size: usize,
+    /// Replay capacity in joint transitions; Table 2: 1e6.
+    pub replay_capacity: usize,
+    /// One update round every this many environment steps; openai/maddpg: 100.
+    pub update_every: usize,
+    /// Updates start once the buffer holds this many transitions; openai/maddpg: batch * T.
+    pub learning_starts: usize,
+    /// Soft target update rate tau, eq. 9; openai/maddpg: 0.01.
+    pub tau: f64,
+    /// Gradient norm clip per variable and agent; openai/maddpg: 0.5.
+    pub grad_clip: f64,
+    /// Weight of the actor's pre-tanh regulariser; openai/maddpg: 1e-3.
+    pub actor_reg: f64,
+    /// Hidden width of actors and critics; SPEC 4 and openai/maddpg: 64.
+    pub hidden: usize,
+    /// Exploration noise sigma at the start; SPEC 4: 0.3.
+    pub noise_start: f64,
+    /// Exploration noise sigma after the decay; SPEC 4: 0.05.
+    pub noise_end: f64,
+    /// Fraction of the episodes over which sigma decays linearly; SPEC 4: 0.6.
+    pub noise_decay: f64,
+    /// The curiosity module of `maddpg-icm`.
+    pub icm: IcmConfig,
+}
+
+impl Default for TrainConfig {
+    fn default() -> Self {
+        TrainConfig {
+            algorithm: Algorithm::MaddpgE,
+            seed: 1,
+            episodes: 30_000,
+            gamma: 0.98,
+            actor_lr: 0.01,
+            critic_lr: 0.01,
+            batch_size: 1024,
+            replay_capacity: 1_000_000,
+            update_every: 100,
+            learning_starts: 1024 * 50,
+            tau: 0.01,
+            grad_clip: 0.5,
+            actor_reg: 1e-3,
+            hidden: 64,
+            noise_start: 0.3,
+            noise_end: 0.05,
+            noise_decay: 0.6,
+            icm: IcmConfig::default(),
+        }
+    }
+}
+
+/// The presets, by name: `paper` (Table 2) and `browser` (small enough to learn in a tab).
+pub const PRESETS: [&str; 2] = ["paper", "browser"];
 
 /// Which equations move the bodies (SPEC 1.1).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -324,6 +486,23 @@ impl Default for EmotionConfig {
     }
 }
 
+/// Deep-merges `patch` into `base`: objects field by field, anything else replaced.
+fn merge(base: &mut serde_json::Value, patch: serde_json::Value) {
+    match (base, patch) {
+        (serde_json::Value::Object(b), serde_json::Value::Object(p)) => {
+            for (k, v) in p {
+                match b.get_mut(&k) {
+                    Some(slot) => merge(slot, v),
+                    None => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (b, p) => *b = p,
+    }
+}
+
 /// Collects every out-of-range value, so one message lists them all.
 #[derive(Default)]
 pub(crate) struct Check {
@@ -387,11 +566,56 @@ impl BodySpec {
 }
 
 impl Config {
-    /// Reads a config from JSON over the defaults, then validates it.
+    /// Reads a config from JSON over the defaults (the `paper` preset), then validates it.
     pub fn from_json(text: &str) -> Result<Config> {
-        let cfg: Config = from_json_with_path(text, Error::Config)?;
+        Config::default().merge_json(text)
+    }
+
+    /// A preset by name (see [`PRESETS`]).
+    ///
+    /// `browser` differs from `paper` (Table 2) only where a browser tab needs it: 3,000
+    /// episodes, batch 256, a 100k replay, updates every 25 steps from 2,560 transitions on,
+    /// learning rates 1e-3, and the `touch` search criterion (eq. 15's `contain` is so strict that
+    /// a short run rarely sees a success to learn from; see the README's measurements).
+    pub fn preset(name: &str) -> Result<Config> {
+        let mut c = Config::default();
+        match name {
+            "paper" => {}
+            "browser" => {
+                let t = &mut c.train;
+                t.episodes = 3_000;
+                t.batch_size = 256;
+                t.replay_capacity = 100_000;
+                t.update_every = 25;
+                t.learning_starts = 256 * 10;
+                t.actor_lr = 1e-3;
+                t.critic_lr = 1e-3;
+                c.task.criterion = Criterion::Touch;
+            }
+            other => {
+                return Err(Error::Config(format!(
+                    "preset = {other} is not one of {}",
+                    PRESETS.join(", ")
+                )))
+            }
+        }
+        Ok(c)
+    }
+
+    /// This config with the fields named in `text` (JSON) replaced, then validated. Unknown
+    /// fields and wrong types are refused with their path.
+    pub fn merge_json(&self, text: &str) -> Result<Config> {
+        let patch: serde_json::Value = from_json_with_path(text, Error::Config)?;
+        let mut base = serde_json::to_value(self).expect("a config serialises");
+        merge(&mut base, patch);
+        let cfg: Config = from_json_with_path(&base.to_string(), Error::Config)?;
         cfg.validate()?;
         Ok(cfg)
+    }
+
+    /// The config as pretty JSON, every field written out.
+    pub fn to_json(&self) -> String {
+        serde_json::to_string_pretty(self).expect("a config serialises")
     }
 
     /// Checks every range; the error lists each offending field.
@@ -491,5 +715,34 @@ impl Config {
             ),
         );
         c.range("emotion.zero_eps", e.zero_eps, 0.0, 1.0, true);
+
+        let t = &self.train;
+        c.count("train.episodes", t.episodes, 1, 10_000_000);
+        c.range("train.gamma", t.gamma, 0.0, 1.0, false);
+        c.range("train.actor_lr", t.actor_lr, 0.0, 1.0, true);
+        c.range("train.critic_lr", t.critic_lr, 0.0, 1.0, true);
+        c.count("train.batch_size", t.batch_size, 1, 65_536);
+        c.count("train.replay_capacity", t.replay_capacity, 1, 10_000_000);
+        c.require(
+            t.replay_capacity >= t.batch_size,
+            format!(
+                "train.replay_capacity = {} must be at least train.batch_size = {}",
+                t.replay_capacity, t.batch_size
+            ),
+        );
+        c.count("train.update_every", t.update_every, 1, 1_000_000);
+        c.count("train.learning_starts", t.learning_starts, 1, 100_000_000);
+        c.range("train.tau", t.tau, 0.0, 1.0, false);
+        c.range("train.grad_clip", t.grad_clip, 0.0, 1e6, true);
+        c.range("train.actor_reg", t.actor_reg, 0.0, 10.0, false);
+        c.count("train.hidden", t.hidden, 1, 4096);
+        c.range("train.noise_start", t.noise_start, 0.0, 10.0, false);
+        c.range("train.noise_end", t.noise_end, 0.0, 10.0, false);
+        c.range("train.noise_decay", t.noise_decay, 0.0, 1.0, false);
+        c.range("train.icm.eta", t.icm.eta, 0.0, 1e3, false);
+        c.range("train.icm.beta", t.icm.beta, 0.0, 1.0, false);
+        c.range("train.icm.lr", t.icm.lr, 0.0, 1.0, true);
+        c.count("train.icm.feature", t.icm.feature, 1, 4096);
+        c.count("train.icm.hidden", t.icm.hidden, 1, 4096);
     }
 }

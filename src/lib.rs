@@ -5,15 +5,22 @@
 //! starts, target, rewards, success) -> [`obs`] (what chasers see) -> [`emotion`] (eqs. 10-14)
 //! -> the learners -> metrics -> the wasm worker -> the page. Only [`wasm`] knows wasm-bindgen.
 
+pub mod checkpoint;
 pub mod config;
 pub mod emotion;
 pub mod error;
 pub mod frame;
+pub mod icm;
+pub mod maddpg;
+pub mod metrics;
+pub mod nets;
 pub mod obs;
+pub mod replay;
 pub mod rng;
 pub mod rollout;
 pub mod scenario;
 pub mod schema;
+pub mod trainer;
 pub mod world;
 
 #[cfg(target_arch = "wasm32")]

@@ -1,0 +1,120 @@
+//! Checkpoints: weights and the config that made them, as safetensors bytes, so that the same
+//! code serves files natively and uploads in the browser.
+//!
+//! Loading checks the format tag, the observation and action sizes, and every tensor's name,
+//! shape and dtype against the model before it changes anything: a corrupt or mismatched file
+//! is refused with a clear error and the current model is left untouched.
+
+use std::collections::HashMap;
+
+use candle_core::{Device, Var};
+use safetensors::SafeTensors;
+
+use crate::config::Config;
+use crate::error::{Error, Result};
+use crate::obs::OBS_DIM;
+use crate::replay::ACT_DIM;
+use crate::world::N_CHASERS;
+
+/// The metadata's format tag.
+pub const FORMAT: &str = "maddpg-e-checkpoint/1";
+
+fn meta(cfg: &Config) -> HashMap<String, String> {
+    HashMap::from([
+        ("format".into(), FORMAT.into()),
+        (
+            "config".into(),
+            serde_json::to_string(cfg).expect("a config serialises"),
+        ),
+        ("obs_dim".into(), OBS_DIM.to_string()),
+        ("act_dim".into(), ACT_DIM.to_string()),
+        ("chasers".into(), N_CHASERS.to_string()),
+    ])
+}
+
+/// Serialises `vars` (name, variable) with `cfg` in the metadata.
+pub fn save(cfg: &Config, vars: &[(String, Var)]) -> Result<Vec<u8>> {
+    let tensors: Vec<(&str, &candle_core::Tensor)> = vars
+        .iter()
+        .map(|(n, v)| (n.as_str(), v.as_tensor()))
+        .collect();
+    safetensors::serialize(tensors, Some(meta(cfg)))
+        .map_err(|e| Error::Checkpoint(format!("cannot serialise: {e}")))
+}
+
+/// The config stored in a checkpoint, after checking the format and the sizes.
+pub fn read_config(bytes: &[u8]) -> Result<Config> {
+    let (_, header) = SafeTensors::read_metadata(bytes)
+        .map_err(|e| Error::Checkpoint(format!("not a safetensors file ({e})")))?;
+    let m = header
+        .metadata()
+        .as_ref()
+        .ok_or_else(|| Error::Checkpoint("no metadata: not a maddpg-e checkpoint".into()))?;
+    let get = |k: &str| {
+        m.get(k).ok_or_else(|| {
+            Error::Checkpoint(format!("metadata lacks `{k}`: not a maddpg-e checkpoint"))
+        })
+    };
+    if get("format")? != FORMAT {
+        return Err(Error::Checkpoint(format!(
+            "format is {}, expected {FORMAT}",
+            get("format")?
+        )));
+    }
+    for (k, want) in [
+        ("obs_dim", OBS_DIM),
+        ("act_dim", ACT_DIM),
+        ("chasers", N_CHASERS),
+    ] {
+        let have = get(k)?;
+        if have != &want.to_string() {
+            return Err(Error::Checkpoint(format!(
+                "{k} is {have}, this build expects {want}"
+            )));
+        }
+    }
+    Config::from_json(get("config")?)
+        .map_err(|e| Error::Checkpoint(format!("its config is invalid: {e}")))
+}
+
+/// Copies the checkpoint's tensors into `vars`, all or nothing: every name must be present
+/// with the same shape and dtype, and the file must hold no other tensor.
+pub fn load_into(bytes: &[u8], vars: &[(String, Var)]) -> Result<Config> {
+    let cfg = read_config(bytes)?;
+    let st = SafeTensors::deserialize(bytes)
+        .map_err(|e| Error::Checkpoint(format!("corrupt tensor data ({e})")))?;
+    let mut staged = Vec::with_capacity(vars.len());
+    for (name, var) in vars {
+        let view = st
+            .tensor(name)
+            .map_err(|_| Error::Checkpoint(format!("missing tensor {name}")))?;
+        if view.dtype() != safetensors::Dtype::F32 {
+            return Err(Error::Checkpoint(format!(
+                "{name} is {:?}, expected F32",
+                view.dtype()
+            )));
+        }
+        if view.shape() != var.dims() {
+            return Err(Error::Checkpoint(format!(
+                "{name} has shape {:?}, the model needs {:?}",
+                view.shape(),
+                var.dims()
+            )));
+        }
+        let t = candle_core::safetensors::Load::load(&view, &Device::Cpu)?;
+        staged.push((var, t));
+    }
+    if let Some(extra) = st
+        .names()
+        .into_iter()
+        .find(|n| !vars.iter().any(|(v, _)| v == n))
+    {
+        return Err(Error::Checkpoint(format!(
+            "unexpected tensor {extra} (a checkpoint of another algorithm or size?)"
+        )));
+    }
+    for (var, t) in staged {
+        var.set(&t)?;
+    }
+    Ok(cfg)
+}

@@ -1,0 +1,126 @@
+//! Pathak et al.'s intrinsic curiosity module (2017), one per chaser on its own observation.
+//!
+//! Encoder `phi`: obs -> 64 -> 32; inverse model `[phi(o), phi(o')] -> 64 -> action` (tanh, MSE:
+//! actions are continuous); forward model `[phi(o), a] -> 64 -> 32`. Loss
+//! `(1 - beta) L_inv + beta L_fwd`, beta = 0.2. Bonus `eta * 0.5 |f(phi(o), a) - phi(o')|^2`,
+//! computed when the transition is collected and logged apart from the extrinsic reward.
+
+use candle_core::{Device, Tensor, Var, D};
+use candle_nn::{AdamW, Optimizer, ParamsAdamW, VarBuilder, VarMap};
+
+use crate::config::IcmConfig;
+use crate::error::Result;
+use crate::nets::{clip_grad_norm, init_mlp, sorted_vars, BatchedMlp};
+use crate::obs::OBS_DIM;
+use crate::replay::{Batch, ACT_DIM};
+use crate::rng::Rng;
+use crate::world::N_CHASERS;
+
+const N: usize = N_CHASERS;
+
+/// The curiosity modules of all chasers.
+pub struct Icm {
+    cfg: IcmConfig,
+    pub vm: VarMap,
+    encoder: BatchedMlp,
+    inverse: BatchedMlp,
+    forward: BatchedMlp,
+    vars: Vec<Var>,
+    opt: AdamW,
+}
+
+impl Icm {
+    /// Fresh modules drawn from `rng`.
+    pub fn new(cfg: &IcmConfig, rng: &mut Rng) -> Result<Icm> {
+        let (h, f) = (cfg.hidden, cfg.feature);
+        let dims = [
+            ("icm.encoder", vec![OBS_DIM, h, f]),
+            ("icm.inverse", vec![2 * f, h, ACT_DIM]),
+            ("icm.forward", vec![f + ACT_DIM, h, f]),
+        ];
+        let vm = VarMap::new();
+        for (p, d) in &dims {
+            init_mlp(&vm, p, N, d, rng)?;
+        }
+        let vb = VarBuilder::from_varmap(&vm, candle_core::DType::F32, &Device::Cpu);
+        let net = |k: usize| BatchedMlp::new(vb.pp(dims[k].0), N, &dims[k].1);
+        let vars: Vec<Var> = sorted_vars(&vm).into_iter().map(|(_, v)| v).collect();
+        let params = ParamsAdamW {
+            lr: cfg.lr,
+            weight_decay: 0.0,
+            ..ParamsAdamW::default()
+        };
+        Ok(Icm {
+            cfg: *cfg,
+            encoder: net(0)?,
+            inverse: net(1)?,
+            forward: net(2)?,
+            opt: AdamW::new(vars.clone(), params)?,
+            vars,
+            vm,
+        })
+    }
+
+    /// `eta * 0.5 |f(phi(o), a) - phi(o')|^2` per chaser, for `[N, B, *]` inputs: `[N, B]`.
+    fn surprise(
+        &self,
+        obs: &Tensor,
+        act: &Tensor,
+        next: &Tensor,
+    ) -> Result<(Tensor, Tensor, Tensor)> {
+        let phi = self.encoder.forward(obs)?;
+        let phi_next = self.encoder.forward(next)?;
+        let pred = self
+            .forward
+            .forward(&Tensor::cat(&[&phi, act], D::Minus1)?)?;
+        let err = (pred - &phi_next)?
+            .sqr()?
+            .sum(D::Minus1)?
+            .affine(0.5, 0.0)?;
+        Ok((err, phi, phi_next))
+    }
+
+    /// The bonus of one joint step (`obs`, `next`: `N * OBS`; `act`: `N * 2`), per chaser.
+    pub fn bonus(&self, obs: &[f32], act: &[f32], next: &[f32]) -> Result<Vec<f32>> {
+        let dev = &Device::Cpu;
+        let o = Tensor::from_slice(obs, (N, 1, OBS_DIM), dev)?;
+        let a = Tensor::from_slice(act, (N, 1, ACT_DIM), dev)?;
+        let n = Tensor::from_slice(next, (N, 1, OBS_DIM), dev)?;
+        let (err, _, _) = self.surprise(&o, &a, &n)?;
+        Ok((err * self.cfg.eta)?.flatten_all()?.to_vec1()?)
+    }
+
+    /// One gradient step on a batch; returns the mean per-chaser loss.
+    pub fn update(&mut self, b: &Batch, grad_clip: f64) -> Result<f64> {
+        let dev = &Device::Cpu;
+        let bs = b.size;
+        let split = |x: &[f32], d: usize| -> Result<Tensor> {
+            Ok(Tensor::from_slice(x, (bs, N, d), dev)?
+                .transpose(0, 1)?
+                .contiguous()?)
+        };
+        let (o, a, n) = (
+            split(&b.obs, OBS_DIM)?,
+            split(&b.act, ACT_DIM)?,
+            split(&b.next_obs, OBS_DIM)?,
+        );
+        let (err, phi, phi_next) = self.surprise(&o, &a, &n)?;
+        let l_fwd = err.mean_all()?;
+        let a_hat = self
+            .inverse
+            .forward(&Tensor::cat(&[&phi, &phi_next], D::Minus1)?)?
+            .tanh()?;
+        let l_inv = (a_hat - &a)?.sqr()?.mean_all()?;
+        let beta = self.cfg.beta;
+        let loss = ((l_inv * (1.0 - beta))? + (l_fwd * beta)?)?;
+        let mut grads = (&loss * N as f64)?.backward()?;
+        clip_grad_norm(&mut grads, &self.vars, grad_clip)?;
+        self.opt.step(&grads)?;
+        Ok(loss.to_scalar::<f32>()? as f64)
+    }
+
+    /// Every parameter by checkpoint name (`icm.*`).
+    pub fn named_vars(&self) -> Vec<(String, Var)> {
+        sorted_vars(&self.vm)
+    }
+}

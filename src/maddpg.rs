@@ -1,0 +1,236 @@
+//! MADDPG (Lowe et al. 2017; the paper's eqs. 1-3 and 7-9) for the three chasers, batched.
+//!
+//! Per chaser an actor `mu_i(o_i)`: obs -> 64 -> 64 -> 2 (ReLU, tanh out) and a centralised
+//! critic `Q_i(o_1..o_N, a_1..a_N)`: -> 64 -> 64 -> 1, each with a target copy. One update round:
+//!
+//! 1. critic (eq. 8): `y = R + gamma (1 - terminated) Q'_i(o', mu'_1(o'_1), .., mu'_N(o'_N))`,
+//!    loss `mean (y - Q_i(o, a))^2`; truncation is not termination, so it is not masked;
+//! 2. actor (eq. 7): loss `-mean Q_i(o, a_1..mu_i(o_i)..a_N) + 1e-3 mean(pre-tanh^2)`;
+//! 3. eq. 9: soft target updates with tau.
+//!
+//! Adam is candle's `AdamW` with `weight_decay: 0` (its default is 0.01); gradients are clipped
+//! to norm 0.5 per variable and chaser, as in openai/maddpg. All three chasers' networks live in
+//! one batched tensor per layer, so each step above is a few tensor operations for all of them.
+
+use candle_core::{Device, Tensor, Var, D};
+use candle_nn::{AdamW, Optimizer, ParamsAdamW, VarBuilder, VarMap};
+
+use crate::config::TrainConfig;
+use crate::error::Result;
+use crate::nets::{clip_grad_norm, init_mlp, soft_update, sorted_vars, BatchedMlp};
+use crate::obs::OBS_DIM;
+use crate::replay::{Batch, ACT_DIM};
+use crate::rng::Rng;
+use crate::world::N_CHASERS;
+
+const N: usize = N_CHASERS;
+
+/// Mean losses of one update round, per chaser.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Losses {
+    pub critic: f64,
+    pub actor: f64,
+}
+
+/// The learners of all chasers: actors, critics, their targets and optimizers.
+pub struct Maddpg {
+    cfg: TrainConfig,
+    pub actor_vm: VarMap,
+    pub critic_vm: VarMap,
+    pub target_actor_vm: VarMap,
+    pub target_critic_vm: VarMap,
+    actor: BatchedMlp,
+    critic: BatchedMlp,
+    target_actor: BatchedMlp,
+    target_critic: BatchedMlp,
+    actor_vars: Vec<Var>,
+    critic_vars: Vec<Var>,
+    actor_opt: AdamW,
+    critic_opt: AdamW,
+    /// `[N, 1, N * 2]`: 1 on chaser i's action slots in row i (whose action the actor supplies).
+    own_slots: Tensor,
+    other_slots: Tensor,
+}
+
+/// Widths of an actor.
+pub fn actor_dims(hidden: usize) -> [usize; 4] {
+    [OBS_DIM, hidden, hidden, ACT_DIM]
+}
+
+/// Widths of a centralised critic: every observation and every action in, one value out.
+pub fn critic_dims(hidden: usize) -> [usize; 4] {
+    [N * (OBS_DIM + ACT_DIM), hidden, hidden, 1]
+}
+
+fn adam(vars: Vec<Var>, lr: f64) -> Result<AdamW> {
+    let params = ParamsAdamW {
+        lr,
+        weight_decay: 0.0, // candle's default is 0.01: plain Adam, as in openai/maddpg
+        ..ParamsAdamW::default()
+    };
+    Ok(AdamW::new(vars, params)?)
+}
+
+/// A copy of `vm`'s variables under the same names.
+fn copy_vars(vm: &VarMap) -> Result<VarMap> {
+    let out = VarMap::new();
+    {
+        let mut data = out.data().lock().expect("var map lock");
+        for (name, var) in sorted_vars(vm) {
+            data.insert(name, Var::from_tensor(&var.as_tensor().copy()?)?);
+        }
+    }
+    Ok(out)
+}
+
+fn mlp(vm: &VarMap, prefix: &str, dims: &[usize]) -> Result<BatchedMlp> {
+    let vb = VarBuilder::from_varmap(vm, candle_core::DType::F32, &Device::Cpu);
+    BatchedMlp::new(vb.pp(prefix), N, dims)
+}
+
+impl Maddpg {
+    /// Fresh networks drawn from `rng`; the targets start as copies.
+    pub fn new(cfg: &TrainConfig, rng: &mut Rng) -> Result<Maddpg> {
+        let (ad, cd) = (actor_dims(cfg.hidden), critic_dims(cfg.hidden));
+        let actor_vm = VarMap::new();
+        init_mlp(&actor_vm, "actor", N, &ad, rng)?;
+        let critic_vm = VarMap::new();
+        init_mlp(&critic_vm, "critic", N, &cd, rng)?;
+        let target_actor_vm = copy_vars(&actor_vm)?;
+        let target_critic_vm = copy_vars(&critic_vm)?;
+        let mut own = vec![0f32; N * N * ACT_DIM];
+        for i in 0..N {
+            for k in 0..ACT_DIM {
+                own[i * N * ACT_DIM + i * ACT_DIM + k] = 1.0;
+            }
+        }
+        let own_slots = Tensor::from_vec(own, (N, 1, N * ACT_DIM), &Device::Cpu)?;
+        let other_slots = own_slots.affine(-1.0, 1.0)?;
+        let vars = |vm: &VarMap| {
+            sorted_vars(vm)
+                .into_iter()
+                .map(|(_, v)| v)
+                .collect::<Vec<_>>()
+        };
+        let (actor_vars, critic_vars) = (vars(&actor_vm), vars(&critic_vm));
+        Ok(Maddpg {
+            cfg: *cfg,
+            actor: mlp(&actor_vm, "actor", &ad)?,
+            critic: mlp(&critic_vm, "critic", &cd)?,
+            target_actor: mlp(&target_actor_vm, "actor", &ad)?,
+            target_critic: mlp(&target_critic_vm, "critic", &cd)?,
+            actor_opt: adam(actor_vars.clone(), cfg.actor_lr)?,
+            critic_opt: adam(critic_vars.clone(), cfg.critic_lr)?,
+            actor_vars,
+            critic_vars,
+            actor_vm,
+            critic_vm,
+            target_actor_vm,
+            target_critic_vm,
+            own_slots,
+            other_slots,
+        })
+    }
+
+    /// Every chaser's deterministic action `tanh(mu_i(o_i))` for one step (`obs`: `N * OBS`).
+    pub fn act(&self, obs: &[f32]) -> Result<Vec<f32>> {
+        let x = Tensor::from_slice(obs, (N, 1, OBS_DIM), &Device::Cpu)?;
+        Ok(self.actor.forward(&x)?.tanh()?.flatten_all()?.to_vec1()?)
+    }
+
+    /// Changes the learning rates from the next update on.
+    pub fn set_learning_rates(&mut self, actor: f64, critic: f64) {
+        self.actor_opt.set_learning_rate(actor);
+        self.critic_opt.set_learning_rate(critic);
+    }
+
+    /// One update round: every critic, every actor, then the targets.
+    pub fn update(&mut self, b: &Batch) -> Result<Losses> {
+        let dev = &Device::Cpu;
+        let bs = b.size;
+        let obs = Tensor::from_slice(&b.obs, (bs, N * OBS_DIM), dev)?;
+        let next = Tensor::from_slice(&b.next_obs, (bs, N * OBS_DIM), dev)?;
+        let act = Tensor::from_slice(&b.act, (bs, N * ACT_DIM), dev)?;
+        let per_chaser = |x: &Tensor| -> Result<Tensor> {
+            Ok(x.reshape((bs, N, OBS_DIM))?.transpose(0, 1)?.contiguous()?)
+        };
+        let (obs_n, next_n) = (per_chaser(&obs)?, per_chaser(&next)?);
+        let rew = Tensor::from_slice(&b.rew, (bs, N), dev)?
+            .t()?
+            .unsqueeze(2)?; // [N, B, 1]
+        let not_done = Tensor::from_slice(&b.terminated, (1, bs, 1), dev)?.affine(-1.0, 1.0)?;
+
+        // 1. Critic, eq. 8. The bootstrap is masked on `terminated` only.
+        let next_act = self.target_actor.forward(&next_n)?.tanh()?; // [N, B, 2]
+        let next_act = next_act.transpose(0, 1)?.reshape((bs, N * ACT_DIM))?;
+        let q_next = self
+            .target_critic
+            .forward(&Tensor::cat(&[&next, &next_act], 1)?.unsqueeze(0)?)?;
+        let y = (rew + (q_next.broadcast_mul(&not_done)? * self.cfg.gamma)?)?.detach();
+        let q = self
+            .critic
+            .forward(&Tensor::cat(&[&obs, &act], 1)?.unsqueeze(0)?)?;
+        let critic_loss = (q - y)?.sqr()?.mean_all()?;
+        // Each critic has its own parameters: the sum of per-chaser means is N x the mean.
+        let mut grads = (&critic_loss * N as f64)?.backward()?;
+        clip_grad_norm(&mut grads, &self.critic_vars, self.cfg.grad_clip)?;
+        self.critic_opt.step(&grads)?;
+
+        // 2. Actor, eq. 7: chaser i's action slots take mu_i(o_i), the others stay as sampled.
+        let pre = self.actor.forward(&obs_n)?; // [N, B, 2]
+        let mu = pre.tanh()?.repeat((1, 1, N))?; // [N, B, N * 2]
+        let joint_act = act
+            .unsqueeze(0)?
+            .broadcast_mul(&self.other_slots)?
+            .add(&mu.broadcast_mul(&self.own_slots)?)?;
+        let joint_obs = obs
+            .unsqueeze(0)?
+            .broadcast_as((N, bs, N * OBS_DIM))?
+            .contiguous()?;
+        let q = self
+            .critic
+            .forward(&Tensor::cat(&[&joint_obs, &joint_act], D::Minus1)?)?;
+        let actor_loss =
+            ((q.mean_all()? * -1.0)? + (pre.sqr()?.mean_all()? * self.cfg.actor_reg)?)?;
+        let mut grads = (&actor_loss * N as f64)?.backward()?;
+        clip_grad_norm(&mut grads, &self.actor_vars, self.cfg.grad_clip)?;
+        self.actor_opt.step(&grads)?;
+
+        // 3. Eq. 9.
+        soft_update(&self.actor_vm, &self.target_actor_vm, self.cfg.tau)?;
+        soft_update(&self.critic_vm, &self.target_critic_vm, self.cfg.tau)?;
+        Ok(Losses {
+            critic: critic_loss.to_scalar::<f32>()? as f64,
+            actor: actor_loss.to_scalar::<f32>()? as f64,
+        })
+    }
+
+    /// The critic's values `Q_i(o, a)` for a batch, `[N][B]` (tests and diagnostics).
+    pub fn q_values(&self, b: &Batch) -> Result<Vec<Vec<f32>>> {
+        let dev = &Device::Cpu;
+        let obs = Tensor::from_slice(&b.obs, (b.size, N * OBS_DIM), dev)?;
+        let act = Tensor::from_slice(&b.act, (b.size, N * ACT_DIM), dev)?;
+        let q = self
+            .critic
+            .forward(&Tensor::cat(&[&obs, &act], 1)?.unsqueeze(0)?)?;
+        Ok(q.squeeze(2)?.to_vec2()?)
+    }
+
+    /// Every parameter by checkpoint name (`actor.*`, `critic.*`, `target.actor.*`, ...).
+    pub fn named_vars(&self) -> Vec<(String, Var)> {
+        let mut out = Vec::new();
+        for (prefix, vm) in [
+            ("", &self.actor_vm),
+            ("", &self.critic_vm),
+            ("target.", &self.target_actor_vm),
+            ("target.", &self.target_critic_vm),
+        ] {
+            out.extend(
+                sorted_vars(vm)
+                    .into_iter()
+                    .map(|(n, v)| (format!("{prefix}{n}"), v)),
+            );
+        }
+        out
+    }
+}

@@ -1,0 +1,437 @@
+//! The training loop as a resumable state machine, read top to bottom as CleanRL would:
+//! act with noise, step the world, store the transition (MADDPG-E: hold the episode until its
+//! emotion coefficient is known), update every `update_every` steps after the warm-up, and
+//! finish each episode into a metric row.
+//!
+//! [`Trainer::run`] takes a budget of environment steps, so a web worker can train in small
+//! chunks and yield between them; the CLI simply calls it until [`Trainer::finished`].
+//!
+//! ```
+//! use maddpg_e::config::Config;
+//! use maddpg_e::trainer::Trainer;
+//! let mut cfg = Config::preset("browser").unwrap();
+//! cfg.train.episodes = 2;
+//! let mut tr = Trainer::new(cfg).unwrap();
+//! while !tr.finished() {
+//!     tr.run(30).unwrap();
+//! }
+//! let rows = tr.take_rows();
+//! assert_eq!(rows.len(), 2);
+//! assert_eq!(rows[0].episode, 1);
+//! ```
+
+use crate::config::{Algorithm, Config, RewardMode, Timing};
+use crate::emotion::Emotion;
+use crate::error::Result;
+use crate::frame::push_frame;
+use crate::icm::Icm;
+use crate::maddpg::{Losses, Maddpg};
+use crate::metrics::MetricRow;
+use crate::obs::{observe, OBS_DIM};
+use crate::replay::{Replay, Transition, ACT_DIM};
+use crate::rng::Rng;
+use crate::scenario::Scenario;
+use crate::world::N_CHASERS;
+
+const N: usize = N_CHASERS;
+
+/// A transition of the running episode, kept aside until C_m is known (`relabel` timing).
+struct Pending {
+    obs: Vec<f32>,
+    act: Vec<f32>,
+    next: Vec<f32>,
+    ext: [f64; N],
+    env: [f64; N],
+    terminated: bool,
+}
+
+/// Sums over the running episode.
+#[derive(Default)]
+struct EpisodeSums {
+    /// Sum over steps of the team mean of the extrinsic reward.
+    ext: f64,
+    /// Sum over steps of the team mean of r_e (what eq. 13 scales).
+    env: f64,
+    /// Sum over steps of the team mean of the ICM bonus.
+    bonus: f64,
+    losses: Losses,
+    icm_loss: f64,
+    updates: usize,
+    /// The coefficient of r_e under `causal` timing, fixed when the episode starts.
+    causal_c: f64,
+    sigma: f64,
+}
+
+/// A greedy evaluation: success rate, mean search time, and optionally the first episode's frames.
+#[derive(Clone, Debug, Default)]
+pub struct Evaluation {
+    pub episodes: usize,
+    pub successes: usize,
+    /// Mean over episodes of steps-to-success times dt (T dt when not found).
+    pub mean_search_time: f64,
+    /// Flat frames (see `frame.rs`) of the first episode, start included, if asked for.
+    pub frames: Vec<f32>,
+}
+
+/// Everything a training run owns.
+pub struct Trainer {
+    pub cfg: Config,
+    rng: Rng,
+    sc: Scenario,
+    pub agents: Maddpg,
+    pub icm: Option<Icm>,
+    pub emotion: Emotion,
+    replay: Replay,
+    obs: Vec<f32>,
+    pending: Vec<Pending>,
+    sums: EpisodeSums,
+    /// Episodes finished.
+    episode: usize,
+    total_steps: usize,
+    updates: usize,
+    rows: Vec<MetricRow>,
+}
+
+impl Trainer {
+    /// A run for `cfg` (validated here), seeded by `cfg.train.seed`.
+    pub fn new(cfg: Config) -> Result<Trainer> {
+        cfg.validate()?;
+        let mut rng = Rng::new(cfg.train.seed);
+        let agents = Maddpg::new(&cfg.train, &mut rng)?;
+        let icm = match cfg.train.algorithm {
+            Algorithm::MaddpgIcm => Some(Icm::new(&cfg.train.icm, &mut rng)?),
+            _ => None,
+        };
+        let emotion = Emotion::new(
+            cfg.emotion,
+            cfg.reward.search_bonus,
+            cfg.reward.obstacle_penalty,
+        );
+        let mut tr = Trainer {
+            sc: Scenario::new(&cfg),
+            replay: Replay::new(cfg.train.replay_capacity),
+            rng,
+            agents,
+            icm,
+            emotion,
+            obs: vec![0.0; N * OBS_DIM],
+            pending: Vec::new(),
+            sums: EpisodeSums::default(),
+            episode: 0,
+            total_steps: 0,
+            updates: 0,
+            rows: Vec::new(),
+            cfg,
+        };
+        tr.start_episode();
+        Ok(tr)
+    }
+
+    /// Episodes finished so far.
+    pub fn episodes_done(&self) -> usize {
+        self.episode
+    }
+
+    /// Environment steps taken so far.
+    pub fn total_steps(&self) -> usize {
+        self.total_steps
+    }
+
+    /// Update rounds run so far.
+    pub fn updates(&self) -> usize {
+        self.updates
+    }
+
+    /// Whether `train.episodes` episodes have finished.
+    pub fn finished(&self) -> bool {
+        self.episode >= self.cfg.train.episodes
+    }
+
+    /// The rows finished since the last call.
+    pub fn take_rows(&mut self) -> Vec<MetricRow> {
+        std::mem::take(&mut self.rows)
+    }
+
+    /// Changes the emotion weights, lambda or the learning rates from the next episode on
+    /// (the page's sliders). The new config is validated first; on error nothing changes.
+    pub fn update_config(&mut self, cfg: Config) -> Result<()> {
+        cfg.validate()?;
+        self.emotion.cfg = cfg.emotion;
+        self.agents
+            .set_learning_rates(cfg.train.actor_lr, cfg.train.critic_lr);
+        self.cfg.emotion = cfg.emotion;
+        self.cfg.reward = cfg.reward;
+        self.cfg.train.noise_start = cfg.train.noise_start;
+        self.cfg.train.noise_end = cfg.train.noise_end;
+        self.cfg.train.actor_lr = cfg.train.actor_lr;
+        self.cfg.train.critic_lr = cfg.train.critic_lr;
+        self.sc.cfg.reward = cfg.reward;
+        Ok(())
+    }
+
+    /// SPEC 4: sigma decays linearly from noise_start to noise_end over the first
+    /// `noise_decay` of the episodes.
+    fn noise_sigma(&self) -> f64 {
+        let t = &self.cfg.train;
+        let span = t.noise_decay * t.episodes as f64;
+        let frac = if span > 0.0 {
+            (self.episode as f64 / span).min(1.0)
+        } else {
+            1.0
+        };
+        t.noise_start + (t.noise_end - t.noise_start) * frac
+    }
+
+    fn start_episode(&mut self) {
+        self.sc.reset(&mut self.rng);
+        observe(&self.sc, &mut self.obs);
+        self.sums = EpisodeSums {
+            causal_c: self.emotion.causal_coefficient(),
+            sigma: self.noise_sigma(),
+            ..EpisodeSums::default()
+        };
+        self.pending.clear();
+    }
+
+    /// Takes up to `max_steps` environment steps (fewer if training ends); returns how many.
+    pub fn run(&mut self, max_steps: usize) -> Result<usize> {
+        let mut done = 0;
+        while done < max_steps && !self.finished() {
+            self.step()?;
+            done += 1;
+        }
+        Ok(done)
+    }
+
+    /// One environment step, and an update round when one is due.
+    fn step(&mut self) -> Result<()> {
+        // Act: the actors' deterministic action plus Gaussian noise, clipped to [-1, 1].
+        let mut act = self.agents.act(&self.obs)?;
+        for a in &mut act {
+            *a = (*a as f64 + self.sums.sigma * self.rng.normal()).clamp(-1.0, 1.0) as f32;
+        }
+        let actions: [[f64; 2]; N] =
+            std::array::from_fn(|i| [act[2 * i] as f64, act[2 * i + 1] as f64]);
+        let out = self.sc.step(&actions, None, &mut self.rng);
+        let mut next = vec![0.0; N * OBS_DIM];
+        observe(&self.sc, &mut next);
+        self.total_steps += 1;
+
+        let ext: [f64; N] = std::array::from_fn(|i| out.rewards[i].extrinsic());
+        let env: [f64; N] = std::array::from_fn(|i| out.rewards[i].env());
+        let mean = |v: &[f64; N]| v.iter().sum::<f64>() / N as f64;
+        self.sums.ext += mean(&ext);
+        self.sums.env += mean(&env);
+
+        match self.cfg.train.algorithm {
+            Algorithm::MaddpgE if self.cfg.emotion.timing == Timing::Relabel => {
+                // C_m is known only when the episode ends: keep the transition aside.
+                self.pending.push(Pending {
+                    obs: self.obs.clone(),
+                    act: act.clone(),
+                    next: next.clone(),
+                    ext,
+                    env,
+                    terminated: out.terminated,
+                });
+            }
+            alg => {
+                let intrinsic: [f64; N] = match alg {
+                    // eq. 13 with C_{m-1} (causal timing)
+                    Algorithm::MaddpgE => std::array::from_fn(|i| self.sums.causal_c * env[i]),
+                    Algorithm::MaddpgIcm => {
+                        let icm = self.icm.as_ref().expect("maddpg-icm has its module");
+                        let b = icm.bonus(&self.obs, &act, &next)?;
+                        std::array::from_fn(|i| b[i] as f64)
+                    }
+                    Algorithm::Maddpg => [0.0; N],
+                };
+                if alg == Algorithm::MaddpgIcm {
+                    self.sums.bonus += mean(&intrinsic);
+                }
+                let rew = self.critic_rewards(&ext, &intrinsic);
+                self.replay.push(&Transition {
+                    obs: &self.obs,
+                    act: &act,
+                    rew: &rew,
+                    next_obs: &next,
+                    terminated: out.terminated,
+                });
+            }
+        }
+
+        // openai/maddpg: one round every `update_every` steps once the buffer holds enough.
+        let t = &self.cfg.train;
+        if self.total_steps % t.update_every == 0 && self.replay.len() >= t.learning_starts {
+            self.update()?;
+        }
+
+        self.obs = next;
+        if out.terminated || out.truncated {
+            self.finish_episode();
+            if !self.finished() {
+                self.start_episode();
+            }
+        }
+        Ok(())
+    }
+
+    /// What each critic learns from (SPEC 2): the team mean R(t) for all, or each its own R_i.
+    fn critic_rewards(&self, ext: &[f64; N], intrinsic: &[f64; N]) -> [f32; N] {
+        let total: [f64; N] = std::array::from_fn(|i| ext[i] + intrinsic[i]);
+        match self.cfg.reward.mode {
+            RewardMode::Team => [(total.iter().sum::<f64>() / N as f64) as f32; N],
+            RewardMode::Individual => total.map(|x| x as f32),
+        }
+    }
+
+    fn update(&mut self) -> Result<()> {
+        let batch = self.replay.sample(self.cfg.train.batch_size, &mut self.rng);
+        let losses = self.agents.update(&batch)?;
+        if let Some(icm) = self.icm.as_mut() {
+            self.sums.icm_loss += icm.update(&batch, self.cfg.train.grad_clip)?;
+        }
+        self.sums.losses.critic += losses.critic;
+        self.sums.losses.actor += losses.actor;
+        self.sums.updates += 1;
+        self.updates += 1;
+        Ok(())
+    }
+
+    /// Eqs. 10-14 for the episode, the held transitions relabelled and stored, and its row.
+    fn finish_episode(&mut self) {
+        let counts = self.sc.tally.counts();
+        let em = self.emotion.finish_episode(&counts);
+        let alg = self.cfg.train.algorithm;
+        // The coefficient of r_e in this episode: eq. 13's 1 in episode 1, then C_m (relabel)
+        // or C_{m-1} (causal). Other algorithms compute H, E and C but do not use them.
+        let coef = match (alg, self.cfg.emotion.timing) {
+            (Algorithm::MaddpgE, Timing::Relabel) => em.relabel_coefficient(),
+            (Algorithm::MaddpgE, Timing::Causal) => self.sums.causal_c,
+            _ => 0.0,
+        };
+        for p in std::mem::take(&mut self.pending) {
+            let intrinsic = p.env.map(|e| coef * e);
+            let rew = self.critic_rewards(&p.ext, &intrinsic);
+            self.replay.push(&Transition {
+                obs: &p.obs,
+                act: &p.act,
+                rew: &rew,
+                next_obs: &p.next,
+                terminated: p.terminated,
+            });
+        }
+        let s = &self.sums;
+        let steps = self.sc.tally.steps.max(1);
+        let intrinsic_total = match alg {
+            Algorithm::MaddpgE => coef * s.env,
+            Algorithm::MaddpgIcm => s.bonus,
+            Algorithm::Maddpg => 0.0,
+        };
+        let per_update = |x: f64| {
+            if s.updates > 0 {
+                x / s.updates as f64
+            } else {
+                f64::NAN
+            }
+        };
+        let dt = self.cfg.world.dt;
+        let t_len = self.cfg.task.episode_len;
+        let success = self.sc.tally.success_step;
+        self.episode += 1;
+        self.rows.push(MetricRow {
+            episode: self.episode,
+            algorithm: alg,
+            experiment: self.cfg.task.start,
+            seed: self.cfg.train.seed,
+            return_total: s.ext + intrinsic_total,
+            return_ext: s.ext,
+            score: if success.is_some() { 5.0 } else { 0.0 },
+            search_time: success.unwrap_or(t_len) as f64 * dt,
+            steps: self.sc.tally.steps,
+            collisions: self.sc.tally.collisions,
+            k_joy: counts.k_joy,
+            k_sad: counts.k_sad,
+            k_fear: counts.k_fear,
+            r_sad: counts.r_sad,
+            h_change: em.h_change,
+            h: em.h,
+            e: em.e,
+            c_raw: em.c_raw,
+            c: em.c,
+            intrinsic_mean: intrinsic_total / steps as f64,
+            critic_loss: per_update(s.losses.critic),
+            actor_loss: per_update(s.losses.actor),
+            icm_loss: if self.icm.is_some() {
+                per_update(s.icm_loss)
+            } else {
+                f64::NAN
+            },
+            noise_sigma: s.sigma,
+        });
+    }
+
+    /// Greedy episodes (no noise) on a copy of the task, drawing starts and the target's noise
+    /// from `Rng::new(seed)`; training state is not touched.
+    pub fn evaluate(&self, episodes: usize, seed: u64, with_frames: bool) -> Result<Evaluation> {
+        let mut rng = Rng::new(seed);
+        let mut sc = Scenario::new(&self.cfg);
+        let mut obs = vec![0.0; N * OBS_DIM];
+        let mut ev = Evaluation {
+            episodes,
+            ..Evaluation::default()
+        };
+        let mut time_sum = 0.0;
+        for k in 0..episodes {
+            sc.reset(&mut rng);
+            let record = with_frames && k == 0;
+            if record {
+                push_frame(&sc, k + 1, None, &mut ev.frames);
+            }
+            loop {
+                observe(&sc, &mut obs);
+                let act = self.agents.act(&obs)?;
+                let actions = std::array::from_fn(|i| [act[2 * i] as f64, act[2 * i + 1] as f64]);
+                let out = sc.step(&actions, None, &mut rng);
+                if record {
+                    push_frame(&sc, k + 1, Some(&out), &mut ev.frames);
+                }
+                if out.terminated || out.truncated {
+                    break;
+                }
+            }
+            let found = sc.tally.success_step;
+            ev.successes += found.is_some() as usize;
+            time_sum += found.unwrap_or(self.cfg.task.episode_len) as f64 * self.cfg.world.dt;
+        }
+        ev.mean_search_time = if episodes > 0 {
+            time_sum / episodes as f64
+        } else {
+            0.0
+        };
+        Ok(ev)
+    }
+
+    /// Every learned parameter by checkpoint name.
+    pub fn named_vars(&self) -> Vec<(String, candle_core::Var)> {
+        let mut v = self.agents.named_vars();
+        if let Some(icm) = &self.icm {
+            v.extend(icm.named_vars());
+        }
+        v
+    }
+
+    /// The weights and the config, as safetensors bytes.
+    pub fn save_checkpoint(&self) -> Result<Vec<u8>> {
+        crate::checkpoint::save(&self.cfg, &self.named_vars())
+    }
+
+    /// Loads weights saved by [`Trainer::save_checkpoint`] of a same-shaped model; on any
+    /// mismatch or corruption returns an error and changes nothing.
+    pub fn load_checkpoint(&mut self, bytes: &[u8]) -> Result<()> {
+        crate::checkpoint::load_into(bytes, &self.named_vars()).map(|_| ())
+    }
+}
+
+/// The action size of one chaser, for callers that lay out action buffers.
+pub const ACTION_DIM: usize = ACT_DIM;

@@ -14,16 +14,21 @@ VENV := target/mpe2-venv
 PY := $(VENV)/bin/python
 
 .PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm \
-        mpe2-fixtures bench-env clean-tools
+        test-browser tools-chromium \
+        mpe2-fixtures bench-env bench-update learn-browser bench-browser
 
 serve: tools pkg
 	cd www && npx vite --port $(PORT)
 
-test: tools mpe2-fixtures check-fmt test-rust test-wasm
+test: tools mpe2-fixtures check-fmt test-rust test-wasm test-browser
 	@echo "make test: all tiers passed"
 
 # --- installs (idempotent, quick when present) -------------------------------------------
 tools: tools-rust tools-node
+
+# Debian's Chromium for the browser tests (Playwright cannot download its own here).
+tools-chromium:
+	@command -v chromium >/dev/null || { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium; }
 
 tools-rust:
 	@rustup target list --installed | grep -qx wasm32-unknown-unknown \
@@ -49,7 +54,7 @@ pkg: tools-rust
 	wasm-pack build --release --target web --out-dir pkg
 
 dist: tools pkg
-	cd www && npx vite build
+	cd www && npx vite build --logLevel warn
 
 # --- tests ---------------------------------------------------------------------------------
 # The real MPE2 is the oracle: regenerate its fixtures before the Rust tests compare with them.
@@ -65,8 +70,30 @@ test-rust:
 test-wasm: tools-rust
 	wasm-pack test --node
 
+test-browser: tools-chromium dist
+	node --test --test-concurrency=1 tests/browser/
+
 # --- benchmarks ----------------------------------------------------------------------------
 bench-env: $(VENV)/.installed
 	@$(PY) tests/python/mpe2_bench.py 20000 | tee target/bench-mpe2.json
 	@cargo run --release --quiet --bin maddpg-e -- bench-env --steps 5000000 | tee target/bench-ours.json
 	@$(PY) -c 'import json; a = json.load(open("target/bench-mpe2.json")); b = json.load(open("target/bench-ours.json")); print(f"ratio: {b["steps_per_second"] / a["steps_per_second"]:.0f}x MPE2")'
+
+# Issue 3's learning check: every algorithm on fixed1 with the browser preset, seeds 1-3, both
+# search criteria; one summary line per run in runs/browser-summary.jsonl.
+LEARN_EPISODES ?= 3000
+learn-browser:
+	cargo build --release --quiet --bin maddpg-e
+	@mkdir -p runs && : > runs/browser-summary.jsonl
+	@for a in maddpg-e maddpg maddpg-icm; do for c in touch contain; do for s in 1 2 3; do \
+	  echo "$$a $$c $$s"; done; done; done | xargs -P 2 -L 1 bash -c \
+	  'target/release/maddpg-e train --preset browser --experiment fixed1 --episodes $(LEARN_EPISODES) \
+	     --algo $$0 --criterion $$1 --seed $$2 --out runs/browser-$$0-$$1-s$$2 >> runs/browser-summary.jsonl'
+	@cat runs/browser-summary.jsonl
+
+bench-update:
+	cargo build --release --quiet --bin maddpg-e
+	@for b in 1024 256; do RAYON_NUM_THREADS=1 target/release/maddpg-e bench-update --batch $$b --rounds 200; done
+
+bench-browser: tools-chromium dist
+	node tests/browser/bench.mjs

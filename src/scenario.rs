@@ -426,8 +426,9 @@ impl Scenario {
         f
     }
 
-    /// The action that moves the target along `dir` at `frac` of its top speed.
-    fn steer(&self, dir: DVec2, frac: f64) -> [f64; 2] {
+    /// The action that moves the target along `dir` at `frac` of its top speed (also how the
+    /// page turns arrow keys into the target's action).
+    pub fn steer(&self, dir: DVec2, frac: f64) -> [f64; 2] {
         let w = &self.world;
         let spec = w.cfg.target;
         let me = w.movers[TARGET];

@@ -8,12 +8,36 @@
 
 use serde_json::json;
 
+use crate::config::{Config, PRESETS};
 use crate::frame::{ENTITY_FIELDS, ENTITY_KINDS, FRAME_HEADER, FRAME_LEN};
+use crate::metrics::{ALGORITHM_CODES, EXPERIMENT_CODES, METRIC_COLUMNS};
 use crate::obs::{OBS_DIM, OBS_FIELDS};
 
-/// The schema: frame layout, observation layout, world counts.
+/// The live emotion preview's fields (play mode), in order.
+pub const EMOTION_TERMS: [&str; 9] = [
+    "K_joy", "K_sad", "K_fear", "r_sad", "H_change", "H_prev", "H", "E", "C",
+];
+
+/// The schema: frame, observation and metric layouts, world counts, and both presets.
 pub fn schema_json() -> String {
+    let presets: serde_json::Map<String, serde_json::Value> = PRESETS
+        .iter()
+        .map(|&p| {
+            let cfg = Config::preset(p).expect("every listed preset exists");
+            (
+                p.to_string(),
+                serde_json::to_value(cfg).expect("a config serialises"),
+            )
+        })
+        .collect();
     json!({
+        "metrics": {
+            "columns": METRIC_COLUMNS,
+            "algorithm_codes": ALGORITHM_CODES,
+            "experiment_codes": EXPERIMENT_CODES,
+        },
+        "presets": presets,
+        "emotion_terms": EMOTION_TERMS,
         "frame": {
             "len": FRAME_LEN,
             "header": FRAME_HEADER,

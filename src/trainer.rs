@@ -90,6 +90,10 @@ pub struct Trainer {
     total_steps: usize,
     updates: usize,
     rows: Vec<MetricRow>,
+    /// The last step's outcome, for frames (masks of searched and colliding chasers).
+    last: Option<crate::scenario::StepOutcome>,
+    /// Config changes waiting for the next episode to start.
+    pending_cfg: Option<Config>,
 }
 
 impl Trainer {
@@ -121,6 +125,8 @@ impl Trainer {
             total_steps: 0,
             updates: 0,
             rows: Vec::new(),
+            last: None,
+            pending_cfg: None,
             cfg,
         };
         tr.start_episode();
@@ -152,10 +158,16 @@ impl Trainer {
         std::mem::take(&mut self.rows)
     }
 
-    /// Changes the emotion weights, lambda or the learning rates from the next episode on
-    /// (the page's sliders). The new config is validated first; on error nothing changes.
+    /// Changes the emotion weights, the reward terms, the noise or the learning rates from the
+    /// next episode on (the page's sliders). The new config is validated first; on error
+    /// nothing changes. Other fields (world, task, sizes) need a new trainer and are ignored.
     pub fn update_config(&mut self, cfg: Config) -> Result<()> {
         cfg.validate()?;
+        self.pending_cfg = Some(cfg);
+        Ok(())
+    }
+
+    fn apply_config(&mut self, cfg: Config) {
         self.emotion.cfg = cfg.emotion;
         self.agents
             .set_learning_rates(cfg.train.actor_lr, cfg.train.critic_lr);
@@ -166,7 +178,6 @@ impl Trainer {
         self.cfg.train.actor_lr = cfg.train.actor_lr;
         self.cfg.train.critic_lr = cfg.train.critic_lr;
         self.sc.cfg.reward = cfg.reward;
-        Ok(())
     }
 
     /// SPEC 4: sigma decays linearly from noise_start to noise_end over the first
@@ -183,7 +194,11 @@ impl Trainer {
     }
 
     fn start_episode(&mut self) {
+        if let Some(cfg) = self.pending_cfg.take() {
+            self.apply_config(cfg);
+        }
         self.sc.reset(&mut self.rng);
+        self.last = None;
         observe(&self.sc, &mut self.obs);
         self.sums = EpisodeSums {
             causal_c: self.emotion.causal_coefficient(),
@@ -213,6 +228,7 @@ impl Trainer {
         let actions: [[f64; 2]; N] =
             std::array::from_fn(|i| [act[2 * i] as f64, act[2 * i + 1] as f64]);
         let out = self.sc.step(&actions, None, &mut self.rng);
+        self.last = Some(out);
         let mut next = vec![0.0; N * OBS_DIM];
         observe(&self.sc, &mut next);
         self.total_steps += 1;
@@ -410,6 +426,18 @@ impl Trainer {
             0.0
         };
         Ok(ev)
+    }
+
+    /// The running training episode's current state as one frame (the page's watch mode).
+    pub fn frame(&self) -> Vec<f32> {
+        let mut f = Vec::with_capacity(crate::frame::FRAME_LEN);
+        push_frame(&self.sc, self.episode + 1, self.last.as_ref(), &mut f);
+        f
+    }
+
+    /// The task being trained on.
+    pub fn scenario(&self) -> &Scenario {
+        &self.sc
     }
 
     /// Every learned parameter by checkpoint name.

@@ -24,3 +24,45 @@ fn bad_config_is_a_js_error_not_a_panic() {
     assert!(Demo::new(r#"{"emotion": {"phi": 1.5}}"#, 1).is_err());
     assert!(Demo::new("not json", 1).is_err());
 }
+
+#[wasm_bindgen_test]
+fn playground_trains_in_chunks_and_exports_rows_of_the_schema_width() {
+    use maddpg_e::metrics::{column, METRIC_COLUMNS};
+    use maddpg_e::wasm::Playground;
+    let overrides = r#"{"train": {"episodes": 3, "batch_size": 32, "learning_starts": 64, "update_every": 10}}"#;
+    let mut pg = Playground::new("browser", overrides).unwrap();
+    let mut rows = Vec::new();
+    while !pg.finished() {
+        assert!(pg.run(40).unwrap() <= 40);
+        rows.extend(pg.take_rows());
+        assert_eq!(pg.frame().len(), FRAME_LEN);
+    }
+    assert_eq!(rows.len(), 3 * METRIC_COLUMNS.len());
+    assert_eq!(rows[column("episode").unwrap()], 1.0);
+    assert!(pg.updates() > 0.0);
+    let frames = pg.greedy_episode(3).unwrap();
+    assert_eq!(frames.len() % FRAME_LEN, 0);
+    // A checkpoint survives the trip through bytes; junk is refused and training goes on.
+    let bytes = pg.save_model().unwrap();
+    pg.load_model(&bytes).unwrap();
+    assert!(pg.load_model(b"junk").is_err());
+    assert!(pg.apply(r#"{"emotion": {"phi": 2}}"#).is_err());
+    pg.apply(r#"{"emotion": {"phi": 0.5}}"#).unwrap();
+    // Play mode.
+    pg.play_start(1);
+    for _ in 0..5 {
+        assert_eq!(pg.play_step(1.0, 0.0).unwrap().len(), FRAME_LEN);
+    }
+    assert_eq!(pg.play_emotion().len(), 9);
+}
+
+#[wasm_bindgen_test]
+fn bad_presets_and_overrides_are_errors() {
+    use maddpg_e::wasm::{resolve_config, Playground};
+    assert!(Playground::new("huge", "{}").is_err());
+    assert!(Playground::new("browser", r#"{"train": {"batch_size": 0}}"#).is_err());
+    assert!(resolve_config("paper", r#"{"emotion": {"k": 3}}"#).is_err());
+    let cfg: serde_json::Value =
+        serde_json::from_str(&resolve_config("browser", "{}").unwrap()).unwrap();
+    assert_eq!(cfg["train"]["episodes"], 3000);
+}

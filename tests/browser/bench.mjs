@@ -1,0 +1,55 @@
+// The browser benchmark (`make bench-browser`), not a test: in headless Chromium, MADDPG-E on
+// fixed1 with the browser preset trains until the rolling success rate (last 100 episodes)
+// reaches 60 %, or the preset's episodes run out. Reports env steps/s and update rounds/s, the
+// wall time to 60 %, and the 95th percentile of requestAnimationFrame intervals while training.
+import { serve, browser } from './harness.mjs';
+
+const LIMIT_MS = Number(process.env.BENCH_LIMIT_MS || 15 * 60 * 1000);
+const server = await serve();
+const chrome = await browser();
+try {
+  const page = await chrome.newPage({ viewport: { width: 1280, height: 900 } });
+  await page.goto(`${server.url}?algo=maddpg-e&exp=fixed1&preset=browser&seed=${process.env.SEED || 1}&speed=fast`);
+  await page.waitForFunction(() => window.__playground.runs[0]);
+  const t0 = Date.now();
+  await page.getByTestId('train').click();
+  let reached = null;
+  let last = null;
+  const rates = [];
+  while (Date.now() - t0 < LIMIT_MS) {
+    await page.waitForTimeout(1000);
+    last = await page.evaluate(() => {
+      const s = window.__playground;
+      const r = s.runs[0];
+      const recent = r.data.score.slice(-100);
+      return {
+        episodes: r.n,
+        success100: recent.length ? recent.filter((x) => x > 0).length / recent.length : 0,
+        stepsPerSec: s.status?.stepsPerSec,
+        updatesPerSec: s.status?.updatesPerSec,
+        finished: s.status?.finished,
+      };
+    });
+    if (last.stepsPerSec) rates.push(last);
+    if (last.episodes >= 100 && last.success100 >= 0.6 && reached === null) {
+      reached = { seconds: (Date.now() - t0) / 1000, episodes: last.episodes };
+      break;
+    }
+    if (last.finished) break;
+  }
+  const raf = await page.evaluate(() => window.__playground.rafIntervals.slice(-1000));
+  raf.sort((a, b) => a - b);
+  const p95 = raf[Math.floor(0.95 * (raf.length - 1))];
+  const mean = (k) => rates.reduce((s, r) => s + r[k], 0) / Math.max(1, rates.length);
+  console.log(JSON.stringify({
+    reached_60pct: reached,
+    final: last,
+    mean_steps_per_sec: Math.round(mean('stepsPerSec')),
+    mean_updates_per_sec: Number(mean('updatesPerSec').toFixed(1)),
+    raf_p95_ms: Number(p95.toFixed(1)),
+    raf_samples: raf.length,
+  }));
+} finally {
+  await chrome.close();
+  server.stop();
+}

@@ -1,0 +1,201 @@
+// Per-episode charts with uPlot: returns, score and success rate, H/E/C on a shared x, losses.
+// Rows arrive as Float32Arrays laid out by the Rust schema (schema.metrics.columns).
+import uPlot from 'uplot';
+import 'uplot/dist/uPlot.min.css';
+
+const MAX_POINTS = 4000; // beyond this, episodes are averaged into buckets
+const WINDOW = 100; // smoothing and rolling success window, in episodes
+const RUN_COLORS = { maddpg: '#1f5fbf', 'maddpg-icm': '#c0392b', 'maddpg-e': '#1e8e3e' };
+
+/** Column store of one run's rows. */
+export class Run {
+  constructor(name, columns) {
+    this.name = name;
+    this.columns = columns;
+    this.data = Object.fromEntries(columns.map((c) => [c, []]));
+    this.n = 0;
+  }
+
+  push(flat) {
+    const w = this.columns.length;
+    for (let r = 0; r + w <= flat.length; r += w) {
+      this.columns.forEach((c, k) => this.data[c].push(flat[r + k]));
+      this.n += 1;
+    }
+  }
+
+  row(i) {
+    return Object.fromEntries(this.columns.map((c) => [c, this.data[c][i]]));
+  }
+
+  /** Trailing moving average of a column over WINDOW episodes (score/5 -> success rate). */
+  smooth(col, scale = 1) {
+    const v = this.data[col];
+    const out = new Array(v.length);
+    let sum = 0;
+    let cnt = 0;
+    for (let i = 0; i < v.length; i++) {
+      const x = Number.isFinite(v[i]) ? v[i] : 0;
+      sum += x;
+      cnt += 1;
+      if (i >= WINDOW) {
+        const y = v[i - WINDOW];
+        sum -= Number.isFinite(y) ? y : 0;
+        cnt -= 1;
+      }
+      out[i] = (sum / cnt) * scale;
+    }
+    return out;
+  }
+}
+
+/** Averages `ys` (arrays aligned with `x`) into at most MAX_POINTS buckets. */
+function bucket(x, ys) {
+  if (x.length <= MAX_POINTS) return [x, ...ys];
+  const k = Math.ceil(x.length / MAX_POINTS);
+  const mean = (a) => {
+    const out = [];
+    for (let i = 0; i < a.length; i += k) {
+      let s = 0;
+      let c = 0;
+      for (let j = i; j < Math.min(i + k, a.length); j++) {
+        if (a[j] != null && Number.isFinite(a[j])) {
+          s += a[j];
+          c += 1;
+        }
+      }
+      out.push(c ? s / c : null);
+    }
+    return out;
+  };
+  return [mean(x), ...ys.map(mean)];
+}
+
+function markPlugin(getMarks) {
+  return {
+    hooks: {
+      draw: (u) => {
+        const { ctx } = u;
+        ctx.save();
+        ctx.strokeStyle = '#8a5cd6';
+        ctx.setLineDash([4, 4]);
+        ctx.lineWidth = 1.5;
+        for (const ep of getMarks()) {
+          const cx = u.valToPos(ep, 'x', true);
+          if (cx < u.bbox.left || cx > u.bbox.left + u.bbox.width) continue;
+          ctx.beginPath();
+          ctx.moveTo(cx, u.bbox.top);
+          ctx.lineTo(cx, u.bbox.top + u.bbox.height);
+          ctx.stroke();
+        }
+        ctx.restore();
+      },
+    },
+  };
+}
+
+export class Charts {
+  constructor(els, onHover) {
+    this.els = els;
+    this.onHover = onHover;
+    this.plots = {};
+    this.marks = [];
+    this.runs = [];
+    this.signature = '';
+  }
+
+  width(el) {
+    return Math.max(280, el.clientWidth || 600);
+  }
+
+  make(key, title, series, axes, height = 190) {
+    const el = this.els[key];
+    if (this.plots[key]) this.plots[key].destroy();
+    el.innerHTML = '';
+    const opts = {
+      title,
+      width: this.width(el),
+      height,
+      scales: { x: { time: false } },
+      series: [{ label: 'episode' }, ...series],
+      axes: [{ label: 'episode' }, ...axes],
+      legend: { live: true },
+      cursor: { sync: { key: 'episodes' } },
+      plugins: [markPlugin(() => this.marks)],
+      hooks: {
+        setCursor: [
+          (u) => {
+            const i = u.cursor.idx;
+            if (i != null && u.data[0][i] != null) this.onHover(Math.round(u.data[0][i]));
+          },
+        ],
+      },
+    };
+    const empty = [[], ...series.map(() => [])];
+    this.plots[key] = new uPlot(opts, empty, el);
+  }
+
+  /** Rebuilds the charts' series for `runs` (one run, or three in compare mode). */
+  setup(runs) {
+    this.runs = runs;
+    const compare = runs.length > 1;
+    const line = (label, stroke, extra = {}) => ({ label, stroke, width: 1.5, ...extra });
+    const faint = (label, stroke) => ({ label, stroke, width: 1, alpha: 0.3, points: { show: false } });
+    if (compare) {
+      const per = (suffix) => runs.map((r) => line(`${r.name} ${suffix}`, RUN_COLORS[r.name]));
+      this.make('reward', 'Extrinsic return per episode (smoothed over 100)', per('return_ext'), [{ label: 'return' }]);
+      this.make('score', 'Rolling success rate (%)', per('success %'), [{ label: '%' }]);
+      this.make('emotion', 'Emotion: H (steady state)', per('H'), [{ label: 'H' }]);
+      this.make('loss', 'Critic loss', per('critic'), [{ label: 'loss' }], 150);
+    } else {
+      this.make('reward', 'Return per episode', [
+        faint('return_ext', '#1f5fbf'),
+        line('return_ext (smoothed)', '#1f5fbf'),
+        faint('return_total', '#1e8e3e'),
+        line('return_total (smoothed)', '#1e8e3e'),
+      ], [{ label: 'return' }]);
+      this.make('score', 'Success and search time', [
+        line('success % (rolling 100)', '#1e8e3e', { scale: '%' }),
+        line('search time s (smoothed)', '#b36b00', { scale: 's' }),
+      ], [{ label: '%', scale: '%' }, { label: 's', scale: 's', side: 1 }]);
+      this.make('emotion', 'Emotion per episode: H, E, C (eqs. 10-14)', [
+        line('H', '#6a3d9a', { scale: 'H' }),
+        { label: 'E', stroke: '#e31a1c', scale: 'EC', width: 0, points: { show: true, size: 3 } },
+        line('C', '#ff7f00', { scale: 'EC' }),
+      ], [{ label: 'H', scale: 'H' }, { label: 'E, C', scale: 'EC', side: 1 }]);
+      this.make('loss', 'Losses', [
+        line('critic', '#444'), line('actor', '#999'), line('icm', '#c0392b'),
+      ], [{ label: 'loss' }], 150);
+    }
+    this.signature = runs.map((r) => r.name).join(',');
+  }
+
+  redraw() {
+    const runs = this.runs;
+    if (!runs.length) return;
+    const set = (key, x, ys) => this.plots[key] && this.plots[key].setData(bucket(x, ys));
+    if (runs.length > 1) {
+      const n = Math.max(...runs.map((r) => r.n));
+      const x = Array.from({ length: n }, (_, i) => i + 1);
+      const pad = (a) => a.concat(new Array(n - a.length).fill(null));
+      set('reward', x, runs.map((r) => pad(r.smooth('return_ext'))));
+      set('score', x, runs.map((r) => pad(r.smooth('score', 20))));
+      set('emotion', x, runs.map((r) => pad(r.data.H.slice())));
+      set('loss', x, runs.map((r) => pad(r.data.critic_loss.map((v) => (Number.isFinite(v) ? v : null)))));
+      return;
+    }
+    const r = runs[0];
+    const d = r.data;
+    // Copies: uPlot keeps the arrays it is given, and ours keep growing as rows arrive.
+    const x = d.episode.slice();
+    const finite = (a) => a.map((v) => (Number.isFinite(v) ? v : null));
+    set('reward', x, [d.return_ext.slice(), r.smooth('return_ext'), d.return_total.slice(), r.smooth('return_total')]);
+    set('score', x, [r.smooth('score', 20), r.smooth('search_time')]);
+    set('emotion', x, [d.H.slice(), d.E.slice(), finite(d.C)]);
+    set('loss', x, [finite(d.critic_loss), finite(d.actor_loss), finite(d.icm_loss)]);
+  }
+
+  resize() {
+    for (const [k, p] of Object.entries(this.plots)) p.setSize({ width: this.width(this.els[k]), height: p.height });
+  }
+}

@@ -575,8 +575,9 @@ impl Config {
     ///
     /// `browser` differs from `paper` (Table 2) only where a browser tab needs it: 3,000
     /// episodes, batch 256, a 100k replay, updates every 25 steps from 2,560 transitions on,
-    /// learning rates 1e-3, and the `touch` search criterion (eq. 15's `contain` is so strict that
-    /// a short run rarely sees a success to learn from; see the README's measurements).
+    /// DDPG's learning rates (Lillicrap et al. 2016: actor 1e-4, critic 1e-3; with 1e-3 for both,
+    /// one seed in three collapsed), and the `touch` search criterion (eq. 15's `contain` is so
+    /// strict that a short run rarely sees a success to learn from; see the README).
     pub fn preset(name: &str) -> Result<Config> {
         let mut c = Config::default();
         match name {
@@ -588,7 +589,7 @@ impl Config {
                 t.replay_capacity = 100_000;
                 t.update_every = 25;
                 t.learning_starts = 256 * 10;
-                t.actor_lr = 1e-3;
+                t.actor_lr = 1e-4;
                 t.critic_lr = 1e-3;
                 c.task.criterion = Criterion::Touch;
             }

@@ -395,6 +395,7 @@ function wire() {
   });
   $('export-csv').addEventListener('click', exportCsv);
   $('compare').addEventListener('click', () => {
+    if (!validSeed()) return;
     state.compare = !state.compare;
     $('compare').setAttribute('aria-pressed', String(state.compare));
     $('algorithm').disabled = state.compare;

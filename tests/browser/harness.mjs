@@ -25,12 +25,14 @@ function freePort() {
 export async function serve() {
   const port = await freePort();
   const vite = path.join(WWW, 'node_modules/.bin/vite');
-  const proc = spawn(vite, ['preview', '--host', '127.0.0.1', '--port', String(port), '--strictPort'], {
+  // --bypass-lock: a preview left over from an interrupted run must not block this one.
+  const proc = spawn(vite, ['preview', '--host', '127.0.0.1', '--port', String(port), '--strictPort', '--bypass-lock'], {
     cwd: WWW,
     stdio: ['ignore', 'pipe', 'pipe'],
   });
+  process.on('exit', () => proc.kill());
   const url = `http://127.0.0.1:${port}/`;
-  for (let i = 0; i < 100; i++) {
+  for (let i = 0; i < 300; i++) {
     try {
       const res = await fetch(url);
       if (res.ok) return { url, stop: () => proc.kill() };

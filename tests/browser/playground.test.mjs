@@ -110,3 +110,37 @@ test('a pretrained team loads with one click; bad seeds are refused; no console 
   assert.match(await page.getByTestId('error').textContent(), /seed = -3 is outside/);
   assert.deepEqual(problems, []);
 });
+
+test('play mode: the arrow keys steer the target against the chasers, emotion panel live', async () => {
+  await page.getByTestId('play').click();
+  await until('play frames', () => page.evaluate(() => window.__playground.view.kind === 'play'), 10000);
+  const targetX = () => page.evaluate(() => {
+    const s = window.__playground;
+    const f = s.schema.frame;
+    return s.view.cur[f.header.length + 3 * f.entity_fields.length + f.entity_fields.indexOf('x')];
+  });
+  const x0 = await targetX();
+  await page.keyboard.down('ArrowRight');
+  await page.waitForTimeout(1200);
+  await page.keyboard.up('ArrowRight');
+  assert.ok((await targetX()) !== x0, 'the target moved');
+  assert.match(await page.getByTestId('explainer').textContent(), /now \(play\)/);
+  await page.getByTestId('play').click();
+});
+
+test('compare mode trains all three algorithms side by side', async () => {
+  // The seed is still the invalid -3 of an earlier test: compare refuses to start with it.
+  await page.getByTestId('compare').click();
+  assert.equal(await page.getByTestId('compare').getAttribute('aria-pressed'), 'false');
+  await page.getByTestId('seed').fill('1');
+  await page.getByTestId('compare').click();
+  await until('three runs', () => page.evaluate(() => window.__playground.runs.filter(Boolean).length === 3), 20000);
+  await page.getByTestId('train').click();
+  await until('every run has rows', () => page.evaluate(() => window.__playground.runs.every((r) => r.n >= 3)));
+  await until('overlaid curves', () => page.evaluate(() => window.__playground.charts.plots.reward.data.length === 4
+    && window.__playground.charts.plots.reward.data[0].length >= 3));
+  const labels = await page.evaluate(() => window.__playground.charts.plots.reward.series.map((s) => s.label));
+  assert.deepEqual(labels.slice(1), ['maddpg return_ext', 'maddpg-icm return_ext', 'maddpg-e return_ext']);
+  await page.getByTestId('pause').click();
+  assert.deepEqual(problems, []);
+});

@@ -289,10 +289,11 @@ impl Scenario {
             }
             let mut crowded = false;
             for j in (0..N_CHASERS).filter(|&j| j != i) {
-                let dij = pi.distance(w.movers[j].pos);
-                if dij < 2.0 * rc {
+                // Squared distances first: most pairs are apart, and need no square root.
+                let d2 = pi.distance_squared(w.movers[j].pos);
+                if d2 < 4.0 * rc * rc {
                     crowded = true;
-                    part.crowd -= r.lambda / dij.max(r.crowd_min_dist); // r3
+                    part.crowd -= r.lambda / d2.sqrt().max(r.crowd_min_dist); // r3
                 }
             }
             let edge = pi.x.abs().max(pi.y.abs());
@@ -327,13 +328,14 @@ impl Scenario {
             },
             TargetBehaviour::Evade => {
                 let mut flee = DVec2::ZERO;
-                let mut nearest = f64::INFINITY;
+                let mut nearest2 = f64::INFINITY;
                 for c in &self.world.movers[..N_CHASERS] {
                     let d = me.pos - c.pos;
                     let len2 = d.length_squared().max(1e-6);
                     flee += d / len2; // sum of (p_t - p_i) / |p_t - p_i|^2
-                    nearest = nearest.min(len2.sqrt());
+                    nearest2 = nearest2.min(len2);
                 }
+                let nearest = nearest2.sqrt();
                 let mut dir = flee.normalize_or_zero() + self.repulsion(me.pos);
                 dir += DVec2::new(rng.normal(), rng.normal()) * task.evade.noise;
                 let dir = self.avoid_traps(me.pos, dir);
@@ -418,9 +420,10 @@ impl Scenario {
         }
         for o in &w.obstacles {
             let d = p - *o;
-            let gap = d.length() - w.cfg.obstacle_radius - r;
-            if gap < range {
-                f += d.normalize_or_zero() * push(gap);
+            let len = d.length();
+            let gap = len - w.cfg.obstacle_radius - r;
+            if gap < range && len > 0.0 {
+                f += d * (1.0 / len) * push(gap); // as normalize_or_zero rounds
             }
         }
         f

@@ -77,7 +77,7 @@ test-browser: tools-chromium dist
 bench-env: $(VENV)/.installed
 	@$(PY) tests/python/mpe2_bench.py 20000 | tee target/bench-mpe2.json
 	@cargo run --release --quiet --bin maddpg-e -- bench-env --steps 5000000 | tee target/bench-ours.json
-	@$(PY) -c 'import json; a = json.load(open("target/bench-mpe2.json")); b = json.load(open("target/bench-ours.json")); print(f"ratio: {b["steps_per_second"] / a["steps_per_second"]:.0f}x MPE2")'
+	@$(PY) -c 'import json; a = json.load(open("target/bench-mpe2.json"))["steps_per_second"]; b = json.load(open("target/bench-ours.json"))["steps_per_second"]; print("ratio: %.0fx MPE2" % (b / a))'
 
 # Issue 3's learning check: every algorithm on fixed1 with the browser preset, seeds 1-3, both
 # search criteria; one summary line per run in runs/browser-summary.jsonl.

@@ -28,7 +28,7 @@ use crate::icm::Icm;
 use crate::maddpg::{Losses, Maddpg};
 use crate::metrics::MetricRow;
 use crate::obs::{observe, OBS_DIM};
-use crate::replay::{Replay, Transition, ACT_DIM};
+use crate::replay::{Replay, Transition};
 use crate::rng::Rng;
 use crate::scenario::Scenario;
 use crate::world::N_CHASERS;
@@ -460,6 +460,3 @@ impl Trainer {
         crate::checkpoint::load_into(bytes, &self.named_vars()).map(|_| ())
     }
 }
-
-/// The action size of one chaser, for callers that lay out action buffers.
-pub const ACTION_DIM: usize = ACT_DIM;

@@ -42,6 +42,11 @@ fn far_obstacles() -> [DVec2; 2] {
     [v(-0.6, -0.6), v(-0.6, 0.6)]
 }
 
+/// One still step of `scene` with far obstacles.
+fn still_near(chasers: [DVec2; 3], target: DVec2, criterion: Criterion) -> StepOutcome {
+    still(&mut scene(chasers, target, far_obstacles(), criterion))
+}
+
 fn still(sc: &mut Scenario) -> StepOutcome {
     sc.step(&[[0.0, 0.0]; 3], None, &mut Rng::new(0))
 }
@@ -190,38 +195,18 @@ fn eq15_contain_needs_the_target_inside_and_no_overlap() {
     assert!(out.terminated && !out.truncated);
     // 0.03 away: not contained, but touching (0.03 <= 0.125).
     let chasers = [v(0.53, 0.0), v(0.0, 0.5), v(0.0, -0.5)];
-    let out = still(&mut scene(
-        chasers,
-        target,
-        far_obstacles(),
-        Criterion::Contain,
-    ));
+    let out = still_near(chasers, target, Criterion::Contain);
     assert_eq!(out.searched, [false; 3]);
     assert!(!out.terminated);
-    let out = still(&mut scene(
-        chasers,
-        target,
-        far_obstacles(),
-        Criterion::Touch,
-    ));
+    let out = still_near(chasers, target, Criterion::Touch);
     assert_eq!(out.searched, [true, false, false]);
     // Touch ends at 0.125: 0.13 away is no success.
     let chasers = [v(0.63, 0.0), v(0.0, 0.5), v(0.0, -0.5)];
-    let out = still(&mut scene(
-        chasers,
-        target,
-        far_obstacles(),
-        Criterion::Touch,
-    ));
+    let out = still_near(chasers, target, Criterion::Touch);
     assert_eq!(out.searched, [false; 3]);
     // Contained, but overlapping chaser 1 (0.1 apart < 0.15): eq. 15 fails.
     let chasers = [v(0.52, 0.0), v(0.52, 0.1), v(0.0, -0.5)];
-    let out = still(&mut scene(
-        chasers,
-        target,
-        far_obstacles(),
-        Criterion::Contain,
-    ));
+    let out = still_near(chasers, target, Criterion::Contain);
     assert_eq!(out.searched, [false; 3]);
 }
 

@@ -7,7 +7,7 @@
 
 use std::collections::HashMap;
 
-use candle_core::{Device, Var};
+use candle_core::{Device, Tensor, Var};
 use safetensors::SafeTensors;
 
 use crate::config::Config;
@@ -83,38 +83,50 @@ pub fn load_into(bytes: &[u8], vars: &[(String, Var)]) -> Result<Config> {
     let cfg = read_config(bytes)?;
     let st = SafeTensors::deserialize(bytes)
         .map_err(|e| Error::Checkpoint(format!("corrupt tensor data ({e})")))?;
-    let mut staged = Vec::with_capacity(vars.len());
-    for (name, var) in vars {
-        let view = st
-            .tensor(name)
-            .map_err(|_| Error::Checkpoint(format!("missing tensor {name}")))?;
+    let mut tensors = HashMap::new();
+    for (name, view) in st.tensors() {
         if view.dtype() != safetensors::Dtype::F32 {
             return Err(Error::Checkpoint(format!(
                 "{name} is {:?}, expected F32",
                 view.dtype()
             )));
         }
-        if view.shape() != var.dims() {
+        tensors.insert(
+            name,
+            candle_core::safetensors::Load::load(&view, &Device::Cpu)?,
+        );
+    }
+    copy_tensors(&tensors, vars)?;
+    Ok(cfg)
+}
+
+/// Sets every variable of `vars` from the tensor of the same name, all or nothing: each must be
+/// present with the same shape, and `tensors` may hold no other name outside `opt.*` and
+/// `replay` (a snapshot's optimizer state and buffer).
+pub fn copy_tensors(tensors: &HashMap<String, Tensor>, vars: &[(String, Var)]) -> Result<()> {
+    let mut staged = Vec::with_capacity(vars.len());
+    for (name, var) in vars {
+        let t = tensors
+            .get(name)
+            .ok_or_else(|| Error::Checkpoint(format!("missing tensor {name}")))?;
+        if t.dims() != var.dims() {
             return Err(Error::Checkpoint(format!(
                 "{name} has shape {:?}, the model needs {:?}",
-                view.shape(),
+                t.dims(),
                 var.dims()
             )));
         }
-        let t = candle_core::safetensors::Load::load(&view, &Device::Cpu)?;
         staged.push((var, t));
     }
-    if let Some(extra) = st
-        .names()
-        .into_iter()
-        .find(|n| !vars.iter().any(|(v, _)| v == n))
-    {
+    if let Some(extra) = tensors.keys().find(|n| {
+        !n.starts_with("opt.") && n.as_str() != "replay" && !vars.iter().any(|(v, _)| v == *n)
+    }) {
         return Err(Error::Checkpoint(format!(
             "unexpected tensor {extra} (a checkpoint of another algorithm or size?)"
         )));
     }
     for (var, t) in staged {
-        var.set(&t)?;
+        var.set(t)?;
     }
-    Ok(cfg)
+    Ok(())
 }

@@ -157,6 +157,10 @@ pub struct TrainConfig {
     pub noise_end: f64,
     /// Fraction of the episodes over which sigma decays linearly; SPEC 4: 0.6.
     pub noise_decay: f64,
+    /// The CLI writes a resumable snapshot every this many episodes. 1,000: about 20-45 s of a
+    /// `paper` run and 5-30 s of a `browser` run here, so an interruption loses under a minute.
+    /// It changes nothing in the results.
+    pub checkpoint_every: usize,
     /// The curiosity module of `maddpg-icm`.
     pub icm: IcmConfig,
 }
@@ -181,6 +185,7 @@ impl Default for TrainConfig {
             noise_start: 0.3,
             noise_end: 0.05,
             noise_decay: 0.6,
+            checkpoint_every: 1_000,
             icm: IcmConfig::default(),
         }
     }
@@ -614,6 +619,39 @@ impl Config {
         Ok(cfg)
     }
 
+    /// This config with one field replaced, from a command line's `key.path=value`
+    /// (`task.criterion=contain`, `train.batch_size=256`). The value is read as JSON when it is
+    /// JSON (numbers, booleans) and as a string otherwise; the result is validated.
+    ///
+    /// ```
+    /// use maddpg_e::config::Config;
+    /// let c = Config::default().set("train.batch_size=256").unwrap();
+    /// assert_eq!(c.train.batch_size, 256);
+    /// let err = Config::default().set("train.batch_sise=256").unwrap_err().to_string();
+    /// assert!(err.contains("train.batch_sise: unknown field"), "{err}");
+    /// let err = Config::default().set("emotion.k=2").unwrap_err().to_string();
+    /// assert!(err.contains("emotion.k = 2 is outside [0, 1]"), "{err}");
+    /// ```
+    pub fn set(&self, assignment: &str) -> Result<Config> {
+        let (path, value) = assignment
+            .split_once('=')
+            .ok_or_else(|| Error::Config(format!("--set {assignment}: expected key.path=value")))?;
+        let path = path.trim();
+        if path.is_empty() || path.split('.').any(|k| k.is_empty()) {
+            return Err(Error::Config(format!(
+                "--set {assignment}: `{path}` is not a field path like task.criterion"
+            )));
+        }
+        let value: serde_json::Value = serde_json::from_str(value.trim())
+            .unwrap_or_else(|_| serde_json::Value::String(value.trim().to_string()));
+        let mut patch = value;
+        for key in path.rsplit('.') {
+            patch =
+                serde_json::Value::Object(serde_json::Map::from_iter([(key.to_string(), patch)]));
+        }
+        self.merge_json(&patch.to_string())
+    }
+
     /// The config as pretty JSON, every field written out.
     pub fn to_json(&self) -> String {
         serde_json::to_string_pretty(self).expect("a config serialises")
@@ -740,6 +778,7 @@ impl Config {
         c.range("train.noise_start", t.noise_start, 0.0, 10.0, false);
         c.range("train.noise_end", t.noise_end, 0.0, 10.0, false);
         c.range("train.noise_decay", t.noise_decay, 0.0, 1.0, false);
+        c.count("train.checkpoint_every", t.checkpoint_every, 1, 10_000_000);
         c.range("train.icm.eta", t.icm.eta, 0.0, 1e3, false);
         c.range("train.icm.beta", t.icm.beta, 0.0, 1.0, false);
         c.range("train.icm.lr", t.icm.lr, 0.0, 1.0, true);

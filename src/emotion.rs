@@ -71,6 +71,14 @@ impl EmotionStep {
     }
 }
 
+/// What the module carries from one episode to the next: H_m, m and C_m.
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct EmotionState {
+    pub h: f64,
+    pub m: usize,
+    pub last_c: f64,
+}
+
 /// The running state H and the episode count.
 #[derive(Clone, Debug)]
 pub struct Emotion {
@@ -105,6 +113,22 @@ impl Emotion {
     /// Episodes finished so far.
     pub fn episodes(&self) -> usize {
         self.m
+    }
+
+    /// The running state (H, m, the last C), for a checkpoint.
+    pub fn state(&self) -> EmotionState {
+        EmotionState {
+            h: self.h,
+            m: self.m,
+            last_c: self.last_c,
+        }
+    }
+
+    /// Continues from a saved [`EmotionState`].
+    pub fn restore(&mut self, s: &EmotionState) {
+        self.h = s.h;
+        self.m = s.m;
+        self.last_c = s.last_c;
     }
 
     /// The coefficient of r_e in the episode now running under `causal` timing:

@@ -51,7 +51,7 @@ impl From<std::io::Error> for Error {
 }
 
 /// Parses JSON into `T`, naming the path of the value that serde refused
-/// (`emotion.phi: invalid type: string "x", expected f64 at line 1 column 20`).
+/// (`emotion.phi: invalid type: string "x", expected f64`), without serde_json's position.
 pub(crate) fn from_json_with_path<T: serde::de::DeserializeOwned>(
     text: &str,
     wrap: fn(String) -> Error,
@@ -59,11 +59,21 @@ pub(crate) fn from_json_with_path<T: serde::de::DeserializeOwned>(
     let de = &mut serde_json::Deserializer::from_str(text);
     serde_path_to_error::deserialize(de).map_err(|e| {
         let path = e.path().to_string();
-        let inner = e.into_inner();
+        let inner = without_position(&e.into_inner());
         if path.is_empty() || path == "." {
-            wrap(inner.to_string())
+            wrap(inner)
         } else {
             wrap(format!("{path}: {inner}"))
         }
     })
+}
+
+/// serde_json's message without its ` at line L column C` suffix: a person reads the field's
+/// path, not a position in JSON they may never have seen (a URL, a `--set`).
+fn without_position(e: &serde_json::Error) -> String {
+    let text = e.to_string();
+    match text.rfind(" at line ") {
+        Some(at) if e.line() > 0 => text[..at].to_string(),
+        _ => text,
+    }
 }

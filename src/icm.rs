@@ -6,7 +6,9 @@
 //! computed when the transition is collected and logged apart from the extrinsic reward.
 
 use candle_core::{Device, Tensor, Var, D};
-use candle_nn::{AdamW, Optimizer, ParamsAdamW, VarBuilder, VarMap};
+use candle_nn::{VarBuilder, VarMap};
+
+use crate::adam::Adam;
 
 use crate::config::IcmConfig;
 use crate::error::Result;
@@ -26,7 +28,7 @@ pub struct Icm {
     inverse: BatchedMlp,
     forward: BatchedMlp,
     vars: Vec<Var>,
-    opt: AdamW,
+    pub opt: Adam,
 }
 
 impl Icm {
@@ -45,17 +47,12 @@ impl Icm {
         let vb = VarBuilder::from_varmap(&vm, candle_core::DType::F32, &Device::Cpu);
         let net = |k: usize| BatchedMlp::new(vb.pp(dims[k].0), N, &dims[k].1);
         let vars: Vec<Var> = sorted_vars(&vm).into_iter().map(|(_, v)| v).collect();
-        let params = ParamsAdamW {
-            lr: cfg.lr,
-            weight_decay: 0.0,
-            ..ParamsAdamW::default()
-        };
         Ok(Icm {
             cfg: *cfg,
             encoder: net(0)?,
             inverse: net(1)?,
             forward: net(2)?,
-            opt: AdamW::new(vars.clone(), params)?,
+            opt: Adam::new(vars.clone(), cfg.lr)?,
             vars,
             vm,
         })

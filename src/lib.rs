@@ -5,10 +5,12 @@
 //! starts, target, rewards, success) -> [`obs`] (what chasers see) -> [`emotion`] (eqs. 10-14)
 //! -> the learners -> metrics -> the wasm worker -> the page. Only [`wasm`] knows wasm-bindgen.
 
+pub mod adam;
 pub mod checkpoint;
 pub mod config;
 pub mod emotion;
 pub mod error;
+pub mod experiments;
 pub mod frame;
 pub mod icm;
 pub mod maddpg;
@@ -20,6 +22,7 @@ pub mod rng;
 pub mod rollout;
 pub mod scenario;
 pub mod schema;
+pub mod snapshot;
 pub mod trainer;
 pub mod world;
 

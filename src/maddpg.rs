@@ -8,12 +8,14 @@
 //! 2. actor (eq. 7): loss `-mean Q_i(o, a_1..mu_i(o_i)..a_N) + 1e-3 mean(pre-tanh^2)`;
 //! 3. eq. 9: soft target updates with tau.
 //!
-//! Adam is candle's `AdamW` with `weight_decay: 0` (its default is 0.01); gradients are clipped
+//! Adam is [`crate::adam::Adam`] (candle's `AdamW` arithmetic with no weight decay); gradients are clipped
 //! to norm 0.5 per variable and chaser, as in openai/maddpg. All three chasers' networks live in
 //! one batched tensor per layer, so each step above is a few tensor operations for all of them.
 
 use candle_core::{Device, Tensor, Var, D};
-use candle_nn::{AdamW, Optimizer, ParamsAdamW, VarBuilder, VarMap};
+use candle_nn::{VarBuilder, VarMap};
+
+use crate::adam::Adam;
 
 use crate::config::TrainConfig;
 use crate::error::Result;
@@ -45,8 +47,9 @@ pub struct Maddpg {
     target_critic: BatchedMlp,
     actor_vars: Vec<Var>,
     critic_vars: Vec<Var>,
-    actor_opt: AdamW,
-    critic_opt: AdamW,
+    /// Plain Adam (no weight decay, as in openai/maddpg), with moments a checkpoint can hold.
+    pub actor_opt: Adam,
+    pub critic_opt: Adam,
     /// `[N, 1, N * 2]`: 1 on chaser i's action slots in row i (whose action the actor supplies).
     own_slots: Tensor,
     other_slots: Tensor,
@@ -60,15 +63,6 @@ pub fn actor_dims(hidden: usize) -> [usize; 4] {
 /// Widths of a centralised critic: every observation and every action in, one value out.
 pub fn critic_dims(hidden: usize) -> [usize; 4] {
     [N * (OBS_DIM + ACT_DIM), hidden, hidden, 1]
-}
-
-fn adam(vars: Vec<Var>, lr: f64) -> Result<AdamW> {
-    let params = ParamsAdamW {
-        lr,
-        weight_decay: 0.0, // candle's default is 0.01: plain Adam, as in openai/maddpg
-        ..ParamsAdamW::default()
-    };
-    Ok(AdamW::new(vars, params)?)
 }
 
 /// A copy of `vm`'s variables under the same names.
@@ -119,8 +113,8 @@ impl Maddpg {
             critic: mlp(&critic_vm, "critic", &cd)?,
             target_actor: mlp(&target_actor_vm, "actor", &ad)?,
             target_critic: mlp(&target_critic_vm, "critic", &cd)?,
-            actor_opt: adam(actor_vars.clone(), cfg.actor_lr)?,
-            critic_opt: adam(critic_vars.clone(), cfg.critic_lr)?,
+            actor_opt: Adam::new(actor_vars.clone(), cfg.actor_lr)?,
+            critic_opt: Adam::new(critic_vars.clone(), cfg.critic_lr)?,
             actor_vars,
             critic_vars,
             actor_vm,

@@ -15,6 +15,7 @@
 //! assert_eq!(b.rew, vec![1.0; 12]);
 //! ```
 
+use crate::error::{Error, Result};
 use crate::obs::OBS_DIM;
 use crate::rng::Rng;
 use crate::world::N_CHASERS;
@@ -76,6 +77,39 @@ impl Replay {
     /// Whether nothing is held yet.
     pub fn is_empty(&self) -> bool {
         self.len == 0
+    }
+
+    /// The stored records (`len` of them, [`Replay::record_len`] floats each) and the slot
+    /// written next, for a checkpoint.
+    pub fn raw(&self) -> (&[f32], usize) {
+        (&self.data[..self.len * REC], self.next)
+    }
+
+    /// Floats per stored transition.
+    pub fn record_len() -> usize {
+        REC
+    }
+
+    /// A buffer of `capacity` holding `data` (whole records, see [`Replay::raw`]) with `next`
+    /// the slot written next; refuses sizes that do not fit.
+    pub fn from_raw(capacity: usize, data: Vec<f32>, next: usize) -> Result<Replay> {
+        let len = data.len() / REC;
+        if data.len() % REC != 0
+            || len > capacity
+            || next >= capacity.max(1)
+            || (len < capacity && next != len)
+        {
+            return Err(Error::Checkpoint(format!(
+                "replay state of {} floats (next {next}) does not fit a buffer of {capacity} records of {REC}",
+                data.len()
+            )));
+        }
+        Ok(Replay {
+            data,
+            capacity,
+            len,
+            next,
+        })
     }
 
     /// Stores `t`, overwriting the oldest transition once full.

@@ -94,6 +94,9 @@ pub struct Trainer {
     last: Option<crate::scenario::StepOutcome>,
     /// Config changes waiting for the next episode to start.
     pending_cfg: Option<Config>,
+    /// The last episode has finished and the next has not started: the one point at which a
+    /// snapshot is taken, since nothing of a running episode needs saving there.
+    between_episodes: bool,
 }
 
 impl Trainer {
@@ -127,6 +130,7 @@ impl Trainer {
             rows: Vec::new(),
             last: None,
             pending_cfg: None,
+            between_episodes: false,
             cfg,
         };
         tr.start_episode();
@@ -218,8 +222,32 @@ impl Trainer {
         Ok(done)
     }
 
+    /// Steps until the running episode ends (or training does); returns the steps taken.
+    pub fn run_episode(&mut self) -> Result<usize> {
+        let mut done = 0;
+        while !self.finished() {
+            self.step()?;
+            done += 1;
+            if self.between_episodes {
+                break;
+            }
+        }
+        Ok(done)
+    }
+
+    /// Whether the trainer stands between two episodes, where [`Trainer::snapshot`] works.
+    pub fn between_episodes(&self) -> bool {
+        self.between_episodes
+    }
+
     /// One environment step, and an update round when one is due.
     fn step(&mut self) -> Result<()> {
+        // The next episode starts on its first step (the same draws in the same order as
+        // starting it right after the last one ended).
+        if self.between_episodes {
+            self.between_episodes = false;
+            self.start_episode();
+        }
         // Act: the actors' deterministic action plus Gaussian noise, clipped to [-1, 1].
         let mut act = self.agents.act(&self.obs)?;
         for a in &mut act {
@@ -285,9 +313,7 @@ impl Trainer {
         self.obs = next;
         if out.terminated || out.truncated {
             self.finish_episode();
-            if !self.finished() {
-                self.start_episode();
-            }
+            self.between_episodes = true;
         }
         Ok(())
     }
@@ -452,6 +478,82 @@ impl Trainer {
     /// The weights and the config, as safetensors bytes.
     pub fn save_checkpoint(&self) -> Result<Vec<u8>> {
         crate::checkpoint::save(&self.cfg, &self.named_vars())
+    }
+
+    /// The whole training state (see [`crate::snapshot`]) as bytes, between episodes only.
+    pub fn snapshot(&self) -> Result<Vec<u8>> {
+        crate::snapshot::to_bytes(&self.snapshot_parts()?)
+    }
+
+    /// What a snapshot holds, borrowed where it is large (the replay buffer).
+    pub fn snapshot_parts(&self) -> Result<crate::snapshot::Parts<'_>> {
+        if !self.between_episodes {
+            return Err(crate::Error::Input(
+                "a snapshot is taken between episodes only".into(),
+            ));
+        }
+        let (replay, replay_next) = self.replay.raw();
+        let mut opts = vec![
+            ("actor", &self.agents.actor_opt),
+            ("critic", &self.agents.critic_opt),
+        ];
+        if let Some(icm) = &self.icm {
+            opts.push(("icm", &icm.opt));
+        }
+        Ok(crate::snapshot::Parts {
+            cfg: &self.cfg,
+            state: crate::snapshot::State {
+                episode: self.episode,
+                total_steps: self.total_steps,
+                updates: self.updates,
+                rng: self.rng.state(),
+                emotion: self.emotion.state(),
+                replay_next,
+                opt_steps: opts
+                    .iter()
+                    .map(|(n, o)| (n.to_string(), o.steps()))
+                    .collect(),
+            },
+            vars: self.named_vars(),
+            moments: opts
+                .iter()
+                .map(|(n, o)| (n.to_string(), o.moments()))
+                .collect(),
+            replay,
+        })
+    }
+
+    /// A trainer restored from [`Trainer::snapshot`] bytes: it continues exactly where the
+    /// snapshotted one stood. A corrupt or mismatched snapshot is an error.
+    pub fn restore(bytes: &[u8]) -> Result<Trainer> {
+        let snap = crate::snapshot::from_bytes(bytes)?;
+        let mut tr = Trainer::new(snap.cfg.clone())?;
+        crate::checkpoint::copy_tensors(&snap.tensors, &tr.named_vars())?;
+        let st = &snap.state;
+        let step_of = |name: &str| {
+            st.opt_steps
+                .iter()
+                .find(|(n, _)| n == name)
+                .map(|(_, s)| *s)
+                .ok_or_else(|| crate::Error::Checkpoint(format!("no optimizer state for {name}")))
+        };
+        tr.agents
+            .actor_opt
+            .restore(&snap.moments("actor")?, step_of("actor")?)?;
+        tr.agents
+            .critic_opt
+            .restore(&snap.moments("critic")?, step_of("critic")?)?;
+        if let Some(icm) = tr.icm.as_mut() {
+            icm.opt.restore(&snap.moments("icm")?, step_of("icm")?)?;
+        }
+        tr.replay = Replay::from_raw(tr.cfg.train.replay_capacity, snap.replay, st.replay_next)?;
+        tr.rng = Rng::from_state(&st.rng);
+        tr.emotion.restore(&st.emotion);
+        tr.episode = st.episode;
+        tr.total_steps = st.total_steps;
+        tr.updates = st.updates;
+        tr.between_episodes = true;
+        Ok(tr)
     }
 
     /// Loads weights saved by [`Trainer::save_checkpoint`] of a same-shaped model; on any

@@ -1,20 +1,17 @@
 //! Argument parsing and dispatch. Errors are printed as one line; the exit code is non-zero.
 
-use std::io::{Read, Write};
-use std::path::{Path, PathBuf};
-use std::time::Instant;
+use std::io::Read;
+use std::path::PathBuf;
 
-use clap::{Parser, Subcommand};
+use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use maddpg_e::config::{Algorithm, Config, Criterion, Dynamics, Start};
-use maddpg_e::metrics::{csv_header, MetricRow};
-use maddpg_e::obs::{observe, OBS_DIM};
-use maddpg_e::rng::Rng;
-use maddpg_e::scenario::Scenario;
+use maddpg_e::config::{Algorithm, Config, Criterion, Start};
 use maddpg_e::trainer::Trainer;
-use maddpg_e::world::N_CHASERS;
 use maddpg_e::Error;
+
+use crate::compare::{self, Request};
+use crate::run::{self, Existing, Outcome};
 
 #[derive(Parser)]
 #[command(
@@ -34,7 +31,8 @@ enum Command {
         #[arg(long)]
         input: String,
     },
-    /// Train one algorithm on one experiment; writes episodes.csv, config.json, model.safetensors.
+    /// Train one algorithm on one experiment; writes episodes.csv, config.json, checkpoints,
+    /// then model.safetensors, curve.csv and summary.json.
     Train {
         /// maddpg, maddpg-icm or maddpg-e.
         #[arg(long, default_value = "maddpg-e")]
@@ -42,23 +40,53 @@ enum Command {
         /// fixed1, fixed2 or random (the paper's experiments 1 and 2).
         #[arg(long, default_value = "fixed1")]
         experiment: String,
-        /// Episodes (default: the preset's).
-        #[arg(long)]
-        episodes: Option<usize>,
         #[arg(long, default_value_t = 1)]
         seed: u64,
-        /// Output folder (created if missing).
+        /// Output folder (created if missing; one that holds a run is refused).
         #[arg(long)]
         out: PathBuf,
-        /// paper (Table 2) or browser.
-        #[arg(long, default_value = "paper")]
-        preset: String,
-        /// A JSON file of config fields to override over the preset.
+        /// Continue the run in --out from its last checkpoint (or start it if there is none).
+        #[arg(long, conflicts_with = "force")]
+        resume: bool,
+        /// Replace the run in --out.
         #[arg(long)]
-        config: Option<PathBuf>,
-        /// contain (eq. 15) or touch; default: the preset's.
+        force: bool,
+        #[command(flatten)]
+        config: ConfigArgs,
+    },
+    /// Train several algorithms on several seeds of one experiment, then summarise them with
+    /// error bars and figures (or print the runs as a plan, or gather a folder's runs).
+    Compare {
+        /// fixed1, fixed2 or random.
+        #[arg(long, default_value = "fixed1")]
+        experiment: String,
+        /// Seeds: 1-5, 11,12,13 or 1-3,7.
+        #[arg(long, default_value = "1-5")]
+        seeds: String,
+        /// Algorithms, comma-separated (default: all three).
+        #[arg(long, default_value = "maddpg-e,maddpg-icm,maddpg")]
+        algos: String,
+        /// The comparison's folder: DIR/<algo>/seed<k>/ per run, summary and figures in DIR.
+        #[arg(long, required_unless_present_any = ["resume", "gather"])]
+        out: Option<PathBuf>,
+        /// Runs at a time (default: the number of cores; each run uses one thread).
         #[arg(long)]
-        criterion: Option<String>,
+        jobs: Option<usize>,
+        /// Continue the comparison in DIR: finished runs are kept, the others resume.
+        #[arg(long, value_name = "DIR", conflicts_with_all = ["gather", "plan", "out"])]
+        resume: Option<PathBuf>,
+        /// Print one `train ... --resume` line per run (for GNU parallel or a Slurm array) instead
+        /// of running them; `--gather DIR` summarises them afterwards.
+        #[arg(long, conflicts_with = "gather")]
+        plan: bool,
+        /// Build the summary and figures from the runs in DIR that have finished.
+        #[arg(long, value_name = "DIR", conflicts_with = "out")]
+        gather: Option<PathBuf>,
+        /// Replace the comparison in --out.
+        #[arg(long)]
+        force: bool,
+        #[command(flatten)]
+        config: ConfigArgs,
     },
     /// Greedy evaluation of a saved model: success rate and mean search time.
     Eval {
@@ -94,6 +122,49 @@ enum Command {
     },
 }
 
+/// How a run's config is made: the preset, then --config, then the flags, then each --set.
+#[derive(Args, Clone, Debug)]
+struct ConfigArgs {
+    /// Episodes (default: the preset's).
+    #[arg(long)]
+    episodes: Option<usize>,
+    /// paper (Table 2) or browser.
+    #[arg(long, default_value = "paper")]
+    preset: String,
+    /// A JSON file of config fields to override over the preset.
+    #[arg(long)]
+    config: Option<PathBuf>,
+    /// contain (eq. 15) or touch; default: the preset's.
+    #[arg(long)]
+    criterion: Option<String>,
+    /// One config field, as key.path=value (task.criterion=contain); may be repeated.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    sets: Vec<String>,
+}
+
+impl ConfigArgs {
+    fn resolve(&self) -> Result<Config, Error> {
+        let mut cfg = Config::preset(&self.preset)?;
+        if let Some(path) = &self.config {
+            let text = std::fs::read_to_string(path).map_err(|e| {
+                Error::Input(format!("cannot read --config {}: {e}", path.display()))
+            })?;
+            cfg = cfg.merge_json(&text)?;
+        }
+        if let Some(n) = self.episodes {
+            cfg.train.episodes = n;
+        }
+        if let Some(c) = &self.criterion {
+            cfg.task.criterion = parse_criterion(c)?;
+        }
+        for s in &self.sets {
+            cfg = cfg.set(s)?;
+        }
+        cfg.validate()?;
+        Ok(cfg)
+    }
+}
+
 /// Runs the command line and returns the process exit code.
 pub fn main() -> i32 {
     // candle on several threads is slower for nets this small, and with RAYON_NUM_THREADS unset
@@ -123,7 +194,7 @@ pub fn main() -> i32 {
         }
     };
     match run(cli.command) {
-        Ok(()) => 0,
+        Ok(code) => code,
         Err(e) => {
             eprintln!("maddpg-e: {e}");
             1
@@ -131,7 +202,7 @@ pub fn main() -> i32 {
     }
 }
 
-fn run(cmd: Command) -> Result<(), Error> {
+fn run(cmd: Command) -> Result<i32, Error> {
     match cmd {
         Command::Rollout { input } => {
             let text = if input == "-" {
@@ -147,41 +218,84 @@ fn run(cmd: Command) -> Result<(), Error> {
                 "{}",
                 serde_json::to_string(&out).expect("rollout output serialises")
             );
-            Ok(())
+            Ok(0)
         }
         Command::BenchEnv {
             steps,
             dynamics,
             seed,
-        } => bench_env(steps, &dynamics, seed),
+        } => crate::bench::bench_env(steps, &dynamics, seed).map(|_| 0),
         Command::Train {
             algo,
             experiment,
-            episodes,
             seed,
             out,
-            preset,
+            resume,
+            force,
             config,
-            criterion,
         } => {
-            let mut cfg = Config::preset(&preset)?;
-            if let Some(path) = &config {
-                let text = std::fs::read_to_string(path).map_err(|e| {
-                    Error::Input(format!("cannot read --config {}: {e}", path.display()))
-                })?;
-                cfg = cfg.merge_json(&text)?;
-            }
+            let mut cfg = config.resolve()?;
             cfg.train.algorithm = Algorithm::parse(&algo)?;
             cfg.task.start = Start::parse(&experiment)?;
             cfg.train.seed = seed;
-            if let Some(n) = episodes {
-                cfg.train.episodes = n;
-            }
-            if let Some(c) = criterion {
-                cfg.task.criterion = parse_criterion(&c)?;
-            }
             cfg.validate()?;
-            train(cfg, &out)
+            let existing = match (resume, force) {
+                (true, _) => Existing::Resume,
+                (_, true) => Existing::Replace,
+                _ => Existing::Refuse,
+            };
+            train(cfg, &out, existing)
+        }
+        Command::Compare {
+            experiment,
+            seeds,
+            algos,
+            out,
+            jobs,
+            resume,
+            plan,
+            gather,
+            force,
+            config,
+        } => {
+            let jobs =
+                jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+            if jobs == 0 {
+                return Err(Error::Input(
+                    "--jobs = 0: at least one run must go at a time".into(),
+                ));
+            }
+            if let Some(dir) = gather {
+                compare::gather(&dir)?;
+                return Ok(0);
+            }
+            if let Some(dir) = resume {
+                let req = Request::load(&dir)?;
+                return compare::run_local(&req, &dir, jobs, Existing::Resume);
+            }
+            let out = out.expect("clap requires --out here");
+            Start::parse(&experiment)?;
+            let cfg = config.resolve()?;
+            let req = Request {
+                experiment,
+                episodes: cfg.train.episodes,
+                seeds: compare::parse_seeds(&seeds)?,
+                algos: compare::parse_algos(&algos)?,
+                preset: config.preset.clone(),
+                config: cfg,
+            };
+            let existing = if force {
+                Existing::Replace
+            } else {
+                Existing::Refuse
+            };
+            if plan {
+                for line in compare::plan(&req, &out, existing)? {
+                    println!("{line}");
+                }
+                return Ok(0);
+            }
+            compare::run_local(&req, &out, jobs, existing)
         }
         Command::Eval {
             model,
@@ -213,9 +327,11 @@ fn run(cmd: Command) -> Result<(), Error> {
                     "mean_search_time": ev.mean_search_time,
                 })
             );
-            Ok(())
+            Ok(0)
         }
-        Command::BenchUpdate { batch, rounds } => bench_update(batch, rounds),
+        Command::BenchUpdate { batch, rounds } => {
+            crate::bench::bench_update(batch, rounds).map(|_| 0)
+        }
     }
 }
 
@@ -229,157 +345,31 @@ fn parse_criterion(name: &str) -> Result<Criterion, Error> {
     }
 }
 
-/// Success rate (score > 0) of a slice of rows.
-fn success_rate(rows: &[MetricRow]) -> f64 {
-    if rows.is_empty() {
-        return f64::NAN;
-    }
-    rows.iter().filter(|r| r.score > 0.0).count() as f64 / rows.len() as f64
-}
-
-/// Trains to the end, writing rows as they come so that an interrupted run keeps them.
-fn train(cfg: Config, out: &Path) -> Result<(), Error> {
-    let io = |what: &str, e: std::io::Error| {
-        Error::Input(format!(
-            "cannot write {what} in --out {}: {e}",
-            out.display()
-        ))
-    };
-    std::fs::create_dir_all(out).map_err(|e| io("the folder", e))?;
-    std::fs::write(out.join("config.json"), cfg.to_json() + "\n")
-        .map_err(|e| io("config.json", e))?;
-    let csv = std::fs::File::create(out.join("episodes.csv")).map_err(|e| io("episodes.csv", e))?;
-    let mut csv = std::io::BufWriter::new(csv);
-    writeln!(csv, "{}", csv_header()).map_err(|e| io("episodes.csv", e))?;
-
-    let episodes = cfg.train.episodes;
-    let bar = ProgressBar::new(episodes as u64);
+/// Trains one run to the end with a progress bar on a terminal; prints its summary line.
+fn train(cfg: Config, out: &std::path::Path, existing: Existing) -> Result<i32, Error> {
+    run::catch_signals();
+    let bar = ProgressBar::new(cfg.train.episodes as u64);
     bar.set_style(
-        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {pos}/{len} episodes, {msg}")
-            .expect("a valid template")
-            .progress_chars("=> "),
+        ProgressStyle::with_template(
+            "{elapsed_precise} [{bar:30}] {pos}/{len} episodes, ETA {eta}",
+        )
+        .expect("a valid template")
+        .progress_chars("=> "),
     );
-    let t0 = Instant::now();
-    let mut tr = Trainer::new(cfg)?;
-    let mut all: Vec<MetricRow> = Vec::with_capacity(episodes);
-    while !tr.finished() {
-        tr.run(1000)?;
-        let rows = tr.take_rows();
-        for r in &rows {
-            writeln!(csv, "{}", r.csv_line()).map_err(|e| io("episodes.csv", e))?;
-        }
-        all.extend(rows);
-        let recent = &all[all.len().saturating_sub(100)..];
-        bar.set_position(all.len() as u64);
-        bar.set_message(format!(
-            "success (last 100) {:.0} %",
-            100.0 * success_rate(recent)
-        ));
-    }
-    csv.flush().map_err(|e| io("episodes.csv", e))?;
+    let progress = |n: usize| bar.set_position(n as u64);
+    let outcome = run::train_in(cfg, out, existing, &progress);
     bar.finish_and_clear();
-    let bytes = tr.save_checkpoint()?;
-    std::fs::write(out.join("model.safetensors"), bytes).map_err(|e| io("model.safetensors", e))?;
-    let secs = t0.elapsed().as_secs_f64();
-    let first = &all[..all.len().min(300)];
-    let last = &all[all.len().saturating_sub(500)..];
-    let mean = |f: fn(&MetricRow) -> f64| all.iter().map(f).sum::<f64>() / all.len().max(1) as f64;
-    println!(
-        "{}",
-        serde_json::json!({
-            "out": out.display().to_string(),
-            "algorithm": tr.cfg.train.algorithm.name(),
-            "experiment": tr.cfg.task.start.name(),
-            "criterion": format!("{:?}", tr.cfg.task.criterion).to_lowercase(),
-            "seed": tr.cfg.train.seed,
-            "episodes": all.len(),
-            "success_first_300": success_rate(first),
-            "success_last_500": success_rate(last),
-            "mean_return_ext": mean(|r| r.return_ext),
-            "mean_return_total": mean(|r| r.return_total),
-            "mean_score": mean(|r| r.score),
-            "mean_search_time": mean(|r| r.search_time),
-            "env_steps": tr.total_steps(),
-            "update_rounds": tr.updates(),
-            "seconds": (secs * 10.0).round() / 10.0,
-        })
-    );
-    Ok(())
-}
-
-/// Update rounds per second at `batch`, on a buffer of random transitions.
-fn bench_update(batch: usize, rounds: usize) -> Result<(), Error> {
-    use maddpg_e::replay::{Replay, Transition};
-    let cfg = Config::default();
-    let mut rng = Rng::new(1);
-    let mut agents = maddpg_e::maddpg::Maddpg::new(&cfg.train, &mut rng)?;
-    let mut rb = Replay::new(10_000);
-    let mut o = vec![0f32; N_CHASERS * OBS_DIM];
-    let mut a = vec![0f32; N_CHASERS * 2];
-    let mut r = vec![0f32; N_CHASERS];
-    let mut n = vec![0f32; N_CHASERS * OBS_DIM];
-    for _ in 0..10_000 {
-        rng.fill_uniform(&mut o, 1.0);
-        rng.fill_uniform(&mut a, 1.0);
-        rng.fill_uniform(&mut r, 1.0);
-        rng.fill_uniform(&mut n, 1.0);
-        rb.push(&Transition {
-            obs: &o,
-            act: &a,
-            rew: &r,
-            next_obs: &n,
-            terminated: false,
-        });
-    }
-    let warm = rb.sample(batch, &mut rng);
-    agents.update(&warm)?;
-    let t0 = Instant::now();
-    for _ in 0..rounds {
-        let b = rb.sample(batch, &mut rng);
-        agents.update(&b)?;
-    }
-    let secs = t0.elapsed().as_secs_f64();
-    println!(
-        "{{\"batch\": {batch}, \"rounds\": {rounds}, \"seconds\": {secs:.3}, \"rounds_per_second\": {:.1}}}",
-        rounds as f64 / secs
-    );
-    Ok(())
-}
-
-/// Steps the default task with random chaser actions, observing every step, and prints
-/// steps per second.
-fn bench_env(steps: u64, dynamics: &str, seed: u64) -> Result<(), Error> {
-    let mut cfg = Config::default();
-    cfg.world.dynamics = match dynamics {
-        "paper" => Dynamics::Paper,
-        "mpe" => Dynamics::Mpe,
-        other => {
-            return Err(Error::Input(format!(
-                "--dynamics = {other} is not one of paper, mpe"
-            )))
+    match outcome? {
+        Outcome::Finished(summary) => {
+            println!("{summary}");
+            Ok(0)
         }
-    };
-    cfg.task.start = maddpg_e::config::Start::Random;
-    let mut rng = Rng::new(seed);
-    let mut sc = Scenario::new(&cfg);
-    sc.reset(&mut rng);
-    let mut obs = vec![0.0f32; N_CHASERS * OBS_DIM];
-    let mut checksum = 0.0f64;
-    let t0 = Instant::now();
-    for _ in 0..steps {
-        let a: [[f64; 2]; N_CHASERS] =
-            std::array::from_fn(|_| [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)]);
-        let out = sc.step(&a, None, &mut rng);
-        observe(&sc, &mut obs);
-        checksum += out.rewards[0].extrinsic() + obs[3] as f64;
-        if out.terminated || out.truncated {
-            sc.reset(&mut rng);
+        Outcome::Interrupted(n) => {
+            eprintln!(
+                "maddpg-e: interrupted after episode {n}; checkpoint written, continue with --resume --out {}",
+                out.display()
+            );
+            Ok(130)
         }
     }
-    let secs = t0.elapsed().as_secs_f64();
-    println!(
-        "{{\"dynamics\": \"{dynamics}\", \"steps\": {steps}, \"seconds\": {secs:.4}, \"steps_per_second\": {:.0}, \"checksum\": {checksum:.3}}}",
-        steps as f64 / secs
-    );
-    Ok(())
 }

@@ -1,0 +1,87 @@
+//! `bench-update` and `bench-env`: update rounds and environment steps per second.
+
+use std::time::Instant;
+
+use maddpg_e::config::{Config, Dynamics};
+use maddpg_e::obs::{observe, OBS_DIM};
+use maddpg_e::rng::Rng;
+use maddpg_e::scenario::Scenario;
+use maddpg_e::world::N_CHASERS;
+use maddpg_e::Error;
+
+/// Update rounds per second at `batch`, on a buffer of random transitions.
+pub fn bench_update(batch: usize, rounds: usize) -> Result<(), Error> {
+    use maddpg_e::replay::{Replay, Transition};
+    let cfg = Config::default();
+    let mut rng = Rng::new(1);
+    let mut agents = maddpg_e::maddpg::Maddpg::new(&cfg.train, &mut rng)?;
+    let mut rb = Replay::new(10_000);
+    let mut o = vec![0f32; N_CHASERS * OBS_DIM];
+    let mut a = vec![0f32; N_CHASERS * 2];
+    let mut r = vec![0f32; N_CHASERS];
+    let mut n = vec![0f32; N_CHASERS * OBS_DIM];
+    for _ in 0..10_000 {
+        rng.fill_uniform(&mut o, 1.0);
+        rng.fill_uniform(&mut a, 1.0);
+        rng.fill_uniform(&mut r, 1.0);
+        rng.fill_uniform(&mut n, 1.0);
+        rb.push(&Transition {
+            obs: &o,
+            act: &a,
+            rew: &r,
+            next_obs: &n,
+            terminated: false,
+        });
+    }
+    let warm = rb.sample(batch, &mut rng);
+    agents.update(&warm)?;
+    let t0 = Instant::now();
+    for _ in 0..rounds {
+        let b = rb.sample(batch, &mut rng);
+        agents.update(&b)?;
+    }
+    let secs = t0.elapsed().as_secs_f64();
+    println!(
+        "{{\"batch\": {batch}, \"rounds\": {rounds}, \"seconds\": {secs:.3}, \"rounds_per_second\": {:.1}}}",
+        rounds as f64 / secs
+    );
+    Ok(())
+}
+
+/// Steps the default task with random chaser actions, observing every step, and prints
+/// steps per second.
+pub fn bench_env(steps: u64, dynamics: &str, seed: u64) -> Result<(), Error> {
+    let mut cfg = Config::default();
+    cfg.world.dynamics = match dynamics {
+        "paper" => Dynamics::Paper,
+        "mpe" => Dynamics::Mpe,
+        other => {
+            return Err(Error::Input(format!(
+                "--dynamics = {other} is not one of paper, mpe"
+            )))
+        }
+    };
+    cfg.task.start = maddpg_e::config::Start::Random;
+    let mut rng = Rng::new(seed);
+    let mut sc = Scenario::new(&cfg);
+    sc.reset(&mut rng);
+    let mut obs = vec![0.0f32; N_CHASERS * OBS_DIM];
+    let mut checksum = 0.0f64;
+    let t0 = Instant::now();
+    for _ in 0..steps {
+        let a: [[f64; 2]; N_CHASERS] =
+            std::array::from_fn(|_| [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)]);
+        let out = sc.step(&a, None, &mut rng);
+        observe(&sc, &mut obs);
+        checksum += out.rewards[0].extrinsic() + obs[3] as f64;
+        if out.terminated || out.truncated {
+            sc.reset(&mut rng);
+        }
+    }
+    let secs = t0.elapsed().as_secs_f64();
+    println!(
+        "{{\"dynamics\": \"{dynamics}\", \"steps\": {steps}, \"seconds\": {secs:.4}, \"steps_per_second\": {:.0}, \"checksum\": {checksum:.3}}}",
+        steps as f64 / secs
+    );
+    Ok(())
+}

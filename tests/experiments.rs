@@ -1,0 +1,487 @@
+//! Runs that survive interruption, and `compare`: resume after SIGKILL and Ctrl-C gives the
+//! same CSV byte for byte; a folder holding a run is refused; the summary equals what the
+//! per-run CSVs give when recomputed here; a finished comparison resumed repeats nothing;
+//! `--gather` from `curve.csv` files alone gives the same summary; bad lists are one-line errors.
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::path::{Path, PathBuf};
+use std::process::{Child, Command, Output, Stdio};
+use std::time::{Duration, Instant};
+
+use maddpg_e::experiments::summary::convergence_episode;
+
+const BIN: &str = env!("CARGO_BIN_EXE_maddpg-e");
+/// Small and quick: updates start at once, every 10 steps, on batches of 32.
+const QUICK: [&str; 6] = [
+    "--set",
+    "train.batch_size=32",
+    "--set",
+    "train.learning_starts=64",
+    "--set",
+    "train.update_every=10",
+];
+
+fn tmp(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("maddpg-e-exp-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn cmd(args: &[&str]) -> Command {
+    let mut c = Command::new(BIN);
+    c.args(args).env("RAYON_NUM_THREADS", "1");
+    c
+}
+
+fn ok(out: Output) -> Output {
+    assert!(
+        out.status.success(),
+        "exit {:?}: {}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+fn train_args(out: &Path, episodes: &str, every: &str) -> Vec<String> {
+    let mut v: Vec<String> = [
+        "train",
+        "--preset",
+        "browser",
+        "--algo",
+        "maddpg-e",
+        "--experiment",
+        "random",
+        "--seed",
+        "5",
+        "--episodes",
+        episodes,
+        "--set",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    v.push(format!("train.checkpoint_every={every}"));
+    v.extend(QUICK.iter().map(|s| s.to_string()));
+    v.push("--out".into());
+    v.push(out.display().to_string());
+    v
+}
+
+fn spawn(args: &[String]) -> Child {
+    Command::new(BIN)
+        .args(args)
+        .env("RAYON_NUM_THREADS", "1")
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// Waits until `dir` holds a snapshot and `episodes.csv` has gone past it.
+fn wait_for_snapshot(dir: &Path, child: &mut Child) {
+    let t0 = Instant::now();
+    loop {
+        let rows = std::fs::read_to_string(dir.join("episodes.csv"))
+            .map(|t| t.lines().count())
+            .unwrap_or(0);
+        if dir.join("checkpoint.safetensors").exists() && rows > 12 {
+            return;
+        }
+        assert!(
+            child.try_wait().unwrap().is_none(),
+            "the run ended before it was interrupted"
+        );
+        assert!(
+            t0.elapsed() < Duration::from_secs(120),
+            "no snapshot after 2 minutes"
+        );
+        std::thread::sleep(Duration::from_millis(5));
+    }
+}
+
+fn read(p: PathBuf) -> Vec<u8> {
+    std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+#[test]
+fn killed_and_interrupted_runs_resume_to_the_same_csv() {
+    let base = tmp("resume");
+    let (whole, killed, stopped) = (
+        base.join("whole"),
+        base.join("killed"),
+        base.join("stopped"),
+    );
+    ok(Command::new(BIN)
+        .args(train_args(&whole, "400", "5"))
+        .env("RAYON_NUM_THREADS", "1")
+        .output()
+        .unwrap());
+
+    // SIGKILL: nothing is written on the way out; the last snapshot is all there is.
+    let mut child = spawn(&train_args(&killed, "400", "5"));
+    wait_for_snapshot(&killed, &mut child);
+    child.kill().unwrap();
+    child.wait().unwrap();
+    assert!(!killed.join("summary.json").exists());
+    let mut resume = train_args(&killed, "400", "5");
+    resume.push("--resume".into());
+    ok(Command::new(BIN)
+        .args(&resume)
+        .env("RAYON_NUM_THREADS", "1")
+        .output()
+        .unwrap());
+    assert_eq!(
+        read(whole.join("episodes.csv")),
+        read(killed.join("episodes.csv"))
+    );
+    assert_eq!(
+        read(whole.join("curve.csv")),
+        read(killed.join("curve.csv"))
+    );
+    assert!(
+        !killed.join("checkpoint.safetensors").exists(),
+        "a finished run drops its snapshot"
+    );
+
+    // SIGINT: a snapshot at the next episode end, exit 130, then the same resume.
+    let mut child = spawn(&train_args(&stopped, "400", "1000"));
+    let t0 = Instant::now();
+    while std::fs::read_to_string(stopped.join("episodes.csv")).map_or(0, |t| t.lines().count())
+        < 20
+    {
+        assert!(t0.elapsed() < Duration::from_secs(120));
+        std::thread::sleep(Duration::from_millis(5));
+    }
+    let pid = child.id().to_string();
+    assert!(Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .unwrap()
+        .success());
+    let out = child.wait_with_output().unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(130),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(String::from_utf8_lossy(&out.stderr).contains("--resume"));
+    assert!(stopped.join("checkpoint.safetensors").exists());
+    let mut resume = train_args(&stopped, "400", "1000");
+    resume.push("--resume".into());
+    ok(Command::new(BIN)
+        .args(&resume)
+        .env("RAYON_NUM_THREADS", "1")
+        .output()
+        .unwrap());
+    assert_eq!(
+        read(whole.join("episodes.csv")),
+        read(stopped.join("episodes.csv"))
+    );
+}
+
+#[test]
+fn a_folder_holding_a_run_is_refused_unless_forced() {
+    let base = tmp("refuse");
+    let dir = base.join("run");
+    ok(Command::new(BIN)
+        .args(train_args(&dir, "6", "1000"))
+        .env("RAYON_NUM_THREADS", "1")
+        .output()
+        .unwrap());
+    let before = read(dir.join("episodes.csv"));
+    let model = read(dir.join("model.safetensors"));
+    let out = Command::new(BIN)
+        .args(train_args(&dir, "3", "1000"))
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(
+        err.contains("already holds a run") && err.contains("--force"),
+        "{err}"
+    );
+    assert_eq!(read(dir.join("episodes.csv")), before, "nothing touched");
+    assert_eq!(read(dir.join("model.safetensors")), model);
+
+    // --resume of another config is refused too, naming the field.
+    let mut other = train_args(&dir, "9", "1000");
+    other.push("--resume".into());
+    let out = Command::new(BIN).args(&other).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("train.episodes: 6 there, 9 here"));
+
+    let mut forced = train_args(&dir, "3", "1000");
+    forced.push("--force".into());
+    ok(Command::new(BIN)
+        .args(&forced)
+        .env("RAYON_NUM_THREADS", "1")
+        .output()
+        .unwrap());
+    assert_eq!(
+        String::from_utf8(read(dir.join("episodes.csv")))
+            .unwrap()
+            .lines()
+            .count(),
+        4
+    );
+}
+
+fn compare_args(out: &Path) -> Vec<String> {
+    let mut v: Vec<String> = [
+        "compare",
+        "--preset",
+        "browser",
+        "--experiment",
+        "fixed2",
+        "--episodes",
+        "230",
+        "--seeds",
+        "3,4",
+        "--algos",
+        "maddpg-e,maddpg",
+        "--jobs",
+        "2",
+    ]
+    .iter()
+    .map(|s| s.to_string())
+    .collect();
+    v.extend(QUICK.iter().map(|s| s.to_string()));
+    v.push("--out".into());
+    v.push(out.display().to_string());
+    v
+}
+
+/// summary.csv as (experiment, algorithm) -> column -> value.
+fn summary_table(text: &str) -> Vec<(String, Vec<(String, f64)>)> {
+    let mut lines = text.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    lines
+        .map(|l| {
+            let cells: Vec<&str> = l.split(',').collect();
+            let key = format!("{}/{}", cells[0], cells[1]);
+            let vals = head
+                .iter()
+                .zip(&cells)
+                .skip(2)
+                .map(|(h, c)| (h.to_string(), c.parse().unwrap()))
+                .collect();
+            (key, vals)
+        })
+        .collect()
+}
+
+fn mean_std(x: &[f64]) -> (f64, f64) {
+    let m = x.iter().sum::<f64>() / x.len() as f64;
+    let v = x.iter().map(|a| (a - m).powi(2)).sum::<f64>() / (x.len() - 1) as f64;
+    (m, v.sqrt())
+}
+
+#[test]
+fn compare_summarises_what_the_runs_give_resumes_without_repeating_and_gathers_from_curves() {
+    let base = tmp("compare");
+    let dir = base.join("cmp");
+    ok(Command::new(BIN)
+        .args(compare_args(&dir))
+        .env("RAYON_NUM_THREADS", "1")
+        .output()
+        .unwrap());
+    for f in [
+        "summary.csv",
+        "summary.md",
+        "runs.csv",
+        "reward.svg",
+        "reward.png",
+        "score.png",
+        "bars.svg",
+        "emotion.png",
+    ] {
+        assert!(dir.join(f).exists(), "{f} missing");
+    }
+    let summary = String::from_utf8(read(dir.join("summary.csv"))).unwrap();
+    let table = summary_table(&summary);
+    assert_eq!(table.len(), 2);
+
+    // Recompute from the full CSVs, independently of the crate's curve and summary code.
+    for (algo, row) in [("maddpg-e", &table[0]), ("maddpg", &table[1])] {
+        assert_eq!(row.0, format!("fixed2/{algo}"));
+        let get = |k: &str| row.1.iter().find(|(h, _)| h == k).unwrap().1;
+        let mut reward = Vec::new();
+        let mut score = Vec::new();
+        let mut last10 = Vec::new();
+        let mut greedy = Vec::new();
+        for seed in [3, 4] {
+            let run = dir.join(algo).join(format!("seed{seed}"));
+            let text = String::from_utf8(read(run.join("episodes.csv"))).unwrap();
+            let rows: Vec<Vec<String>> = text
+                .lines()
+                .skip(1)
+                .map(|l| l.split(',').map(String::from).collect())
+                .collect();
+            assert_eq!(rows.len(), 230);
+            let col = |name: &str| maddpg_e::metrics::column(name).unwrap();
+            let mean = |name: &str, rs: &[Vec<String>]| {
+                rs.iter()
+                    .map(|r| r[col(name)].parse::<f64>().unwrap())
+                    .sum::<f64>()
+                    / rs.len() as f64
+            };
+            reward.push(mean("return_total", &rows));
+            score.push(mean("score", &rows));
+            // 230 episodes make 3 blocks; the last 10 % in whole blocks is the last block of 30.
+            last10.push(mean("score", &rows[200..]) / 5.0);
+            let s: serde_json::Value =
+                serde_json::from_slice(&read(run.join("summary.json"))).unwrap();
+            greedy.push(s["greedy_success"].as_f64().unwrap());
+            assert_eq!(s["seed"], seed);
+            let cfg: serde_json::Value =
+                serde_json::from_slice(&read(run.join("config.json"))).unwrap();
+            assert_eq!(cfg["train"]["seed"], seed);
+            assert_eq!(cfg["train"]["algorithm"], algo);
+            assert_eq!(cfg["task"]["start"], "fixed2");
+        }
+        for (name, xs) in [
+            ("avg_reward", &reward),
+            ("avg_score", &score),
+            ("success_last10", &last10),
+            ("greedy_success", &greedy),
+        ] {
+            let (m, s) = mean_std(xs);
+            assert!(
+                (get(&format!("{name}_mean")) - m).abs() < 1e-9,
+                "{algo} {name}: {} vs {m}",
+                get(&format!("{name}_mean"))
+            );
+            assert!(
+                (get(&format!("{name}_std")) - s).abs() < 1e-9,
+                "{algo} {name} std"
+            );
+        }
+        assert_eq!(get("seeds"), 2.0);
+    }
+
+    // A finished comparison resumed repeats nothing.
+    let stamp = |p: PathBuf| std::fs::metadata(p).unwrap().modified().unwrap();
+    let csv = dir.join("maddpg").join("seed4").join("episodes.csv");
+    let before = stamp(csv.clone());
+    let out = ok(cmd(&["compare", "--resume", dir.to_str().unwrap()])
+        .output()
+        .unwrap());
+    assert_eq!(stamp(csv), before);
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), summary);
+
+    // Only curve.csv left: the same summary.
+    let bare = base.join("bare");
+    for algo in ["maddpg-e", "maddpg"] {
+        for seed in [3, 4] {
+            let from = dir.join(algo).join(format!("seed{seed}"));
+            let to = bare.join(algo).join(format!("seed{seed}"));
+            std::fs::create_dir_all(&to).unwrap();
+            for f in ["curve.csv", "summary.json", "config.json"] {
+                std::fs::copy(from.join(f), to.join(f)).unwrap();
+            }
+        }
+    }
+    std::fs::copy(dir.join("compare.json"), bare.join("compare.json")).unwrap();
+    ok(cmd(&["compare", "--gather", bare.to_str().unwrap()])
+        .output()
+        .unwrap());
+    assert_eq!(read(bare.join("summary.csv")), summary.as_bytes());
+
+    // A second comparison into the same folder is refused.
+    let out = Command::new(BIN).args(compare_args(&dir)).output().unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("already holds a comparison"));
+}
+
+#[test]
+fn bad_seeds_algos_and_sets_are_one_line_errors_naming_the_value() {
+    let base = tmp("bad");
+    let out = base.join("x");
+    let o = out.to_str().unwrap();
+    for (args, want) in [
+        (
+            vec!["compare", "--seeds", "1-x", "--out", o],
+            "`1-x` is not a seed",
+        ),
+        (
+            vec!["compare", "--seeds", "5-1", "--out", o],
+            "`5-1` runs backwards",
+        ),
+        (
+            vec!["compare", "--seeds", "1,2,1", "--out", o],
+            "repeats seed 1",
+        ),
+        (
+            vec!["compare", "--algos", "maddpg,dqn", "--out", o],
+            "`dqn` is not one of maddpg-e, maddpg-icm, maddpg",
+        ),
+        (
+            vec!["compare", "--set", "task.criterion=hug", "--out", o],
+            "task.criterion",
+        ),
+        (
+            vec!["compare", "--set", "emotion.k=2", "--out", o],
+            "emotion.k = 2 is outside [0, 1]",
+        ),
+        (
+            vec!["train", "--set", "train.batch_sise=3", "--out", o],
+            "train.batch_sise: unknown field",
+        ),
+        (
+            vec!["train", "--set", "emotion.k", "--out", o],
+            "expected key.path=value",
+        ),
+        (
+            vec!["train", "--set", "emotion.k=abc", "--out", o],
+            "emotion.k: invalid type: string \"abc\"",
+        ),
+        (vec!["compare", "--jobs", "0", "--out", o], "--jobs = 0"),
+        (vec!["compare", "--resume", o], "a comparison folder?"),
+        (
+            vec!["compare", "--gather", base.to_str().unwrap()],
+            "holds no finished run",
+        ),
+    ] {
+        let r = cmd(&args).output().unwrap();
+        assert!(!r.status.success(), "{args:?} succeeded");
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+        assert!(!err.contains("line 1 column"), "{args:?}: {err}");
+    }
+    assert!(!out.exists(), "a refused command creates nothing");
+}
+
+#[test]
+fn convergence_episode_on_constructed_series() {
+    // Converged from the first block on: constant.
+    assert_eq!(
+        convergence_episode(&[(100, 2.0), (200, 2.0), (300, 2.0)]),
+        Some(100)
+    );
+    // Within 10 % of the final 4.0 (that is, within 0.4) from the block ending at 300 on.
+    assert_eq!(
+        convergence_episode(&[(100, 0.0), (200, 3.5), (300, 3.7), (400, 3.61), (500, 4.0)]),
+        Some(300)
+    );
+    // 4.5 leaves the band just before the end.
+    assert_eq!(
+        convergence_episode(&[(100, 0.0), (200, 3.5), (300, 3.61), (400, 4.5), (500, 4.0)]),
+        Some(500)
+    );
+    // A dip back out of the band resets it.
+    assert_eq!(
+        convergence_episode(&[(100, 4.0), (200, 1.0), (300, 4.0), (400, 4.0)]),
+        Some(300)
+    );
+    // A run that never succeeds has converged at 0 from its last success on.
+    assert_eq!(
+        convergence_episode(&[(100, 0.5), (200, 0.0), (300, 0.0)]),
+        Some(200)
+    );
+    assert_eq!(convergence_episode(&[]), None);
+}

@@ -3,7 +3,8 @@
 
 SHELL := bash
 .SHELLFLAGS := -eu -o pipefail -c
-export PATH := $(HOME)/.cargo/bin:$(PATH)
+# Slurm and munge install their daemons under sbin, which a non-login root shell may lack.
+export PATH := $(HOME)/.cargo/bin:$(PATH):/usr/sbin:/sbin
 PORT ?= 8080
 
 # wasm-pack and wasm-bindgen-test-runner must match the wasm-bindgen pinned in Cargo.toml.
@@ -14,21 +15,37 @@ VENV := target/mpe2-venv
 PY := $(VENV)/bin/python
 
 .PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm \
-        test-browser tools-chromium \
+        test-browser tools-chromium tools-cluster test-cluster \
         mpe2-fixtures bench-env bench-update learn-browser bench-browser
 
 serve: tools pkg
 	cd www && npx vite --port $(PORT)
 
-test: tools mpe2-fixtures check-fmt test-rust test-wasm test-browser
+test: tools mpe2-fixtures check-fmt test-rust test-cluster test-wasm test-browser
 	@echo "make test: all tiers passed"
 
 # --- installs (idempotent, quick when present) -------------------------------------------
 tools: tools-rust tools-node
 
-# Debian's Chromium for the browser tests (Playwright cannot download its own here).
+# Debian's packages, each installed only if what it provides is missing: Chromium for the browser
+# tests (Playwright cannot download its own here); GNU parallel, Slurm and munge for the
+# cluster-engine test; DejaVu Sans for the figures' text.
+APT_NEEDS := chromium:chromium parallel:parallel slurmctld:slurmctld slurmd:slurmd sbatch:slurm-client \
+             munged:munge
+define apt_install
+	@missing=""; for pair in $(1); do cmd=$${pair%%:*}; pkg=$${pair#*:}; \
+	  command -v $$cmd >/dev/null || missing="$$missing $$pkg"; done; \
+	if [ -n "$(2)" ] && [ ! -e "$(2)" ]; then missing="$$missing fonts-dejavu-core"; fi; \
+	if [ -n "$$missing" ]; then echo "apt-get install$$missing"; apt-get update -qq && \
+	  DEBIAN_FRONTEND=noninteractive apt-get install -y -qq $$missing; fi
+endef
+FONT := /usr/share/fonts/truetype/dejavu/DejaVuSans.ttf
+
 tools-chromium:
-	@command -v chromium >/dev/null || { apt-get update -qq && DEBIAN_FRONTEND=noninteractive apt-get install -y -qq chromium; }
+	$(call apt_install,chromium:chromium,)
+
+tools-cluster:
+	$(call apt_install,$(filter-out chromium:chromium,$(APT_NEEDS)),$(FONT))
 
 tools-rust:
 	@rustup target list --installed | grep -qx wasm32-unknown-unknown \
@@ -64,8 +81,13 @@ mpe2-fixtures: $(VENV)/.installed
 check-fmt:
 	cargo fmt --check
 
-test-rust:
+test-rust: tools-cluster
 	RAYON_NUM_THREADS=1 cargo test --no-fail-fast
+
+# compare --plan under GNU parallel and a one-node Slurm cluster started by the script (as root).
+test-cluster: tools-cluster
+	cargo build --release --quiet --bin maddpg-e
+	bash tests/cluster/engines.sh
 
 test-wasm: tools-rust
 	wasm-pack test --node

@@ -174,3 +174,81 @@ impl Emotion {
         step
     }
 }
+
+/// The emotion sandbox's input per episode (the page builds a sequence by hand), in order.
+pub const SANDBOX_INPUTS: [&str; 3] = ["K_joy", "K_fear", "r_sad"];
+/// The sandbox's output per episode, in order.
+pub const SANDBOX_OUTPUTS: [&str; 8] =
+    ["K_sad", "H_change", "H_prev", "H", "E", "rho", "C_raw", "C"];
+
+/// Eqs. 10-14 over a hand-made sequence of episodes from `H_0 = 0`, for teaching them without
+/// training: `inputs` holds [`SANDBOX_INPUTS`] per episode, the result [`SANDBOX_OUTPUTS`] per
+/// episode. It runs the same [`Emotion`] as training, so the two cannot disagree.
+///
+/// ```
+/// use maddpg_e::config::EmotionConfig;
+/// use maddpg_e::emotion::{sequence, SANDBOX_OUTPUTS};
+/// // A success (one chaser found it, the two others 0.5 away on average), then a failure.
+/// let out = sequence(EmotionConfig::default(), 10.0, -2.0, 3, &[1.0, 0.0, -0.05, 0.0, 0.0, -0.05]).unwrap();
+/// let w = SANDBOX_OUTPUTS.len();
+/// assert!((out[3] - 9.95).abs() < 1e-12); // H_1
+/// assert!((out[w + 3] - 9.875).abs() < 1e-12); // H_2 = 9.95 + 0.5 * 3 * (-0.05)
+/// assert_eq!(out[w + 4], 0.0); // E_2: H fell
+/// ```
+pub fn sequence(
+    cfg: EmotionConfig,
+    r_joy: f64,
+    r_fear: f64,
+    chasers: usize,
+    inputs: &[f64],
+) -> crate::Result<Vec<f64>> {
+    let w = SANDBOX_INPUTS.len();
+    if inputs.len() % w != 0 {
+        return Err(crate::Error::Input(format!(
+            "the sandbox takes {w} numbers per episode ({}), got {}",
+            SANDBOX_INPUTS.join(", "),
+            inputs.len()
+        )));
+    }
+    let mut em = Emotion::new(cfg, r_joy, r_fear);
+    let mut out = Vec::with_capacity(inputs.len() / w * SANDBOX_OUTPUTS.len());
+    for (m, ep) in inputs.chunks(w).enumerate() {
+        let count = |k: usize| -> crate::Result<usize> {
+            let x = ep[k];
+            if x.fract() != 0.0 || !(0.0..=chasers as f64).contains(&x) {
+                return Err(crate::Error::Input(format!(
+                    "episode {}: {} = {x} is not a whole number in [0, {chasers}]",
+                    m + 1,
+                    SANDBOX_INPUTS[k]
+                )));
+            }
+            Ok(x as usize)
+        };
+        let (k_joy, k_fear) = (count(0)?, count(1)?);
+        let r_sad = ep[2];
+        if !(r_sad.is_finite() && r_sad <= 0.0) {
+            return Err(crate::Error::Input(format!(
+                "episode {}: r_sad = {r_sad} is not a number in (-inf, 0]",
+                m + 1
+            )));
+        }
+        let k_sad = chasers - k_joy;
+        let s = em.finish_episode(&EpisodeCounts {
+            k_joy,
+            k_sad,
+            k_fear,
+            r_sad: if k_sad == 0 { 0.0 } else { r_sad },
+        });
+        out.extend([
+            k_sad as f64,
+            s.h_change,
+            s.h_prev,
+            s.h,
+            s.e as f64,
+            s.rho,
+            s.c_raw,
+            s.c,
+        ]);
+    }
+    Ok(out)
+}

@@ -38,6 +38,10 @@ pub fn schema_json() -> String {
         },
         "presets": presets,
         "emotion_terms": EMOTION_TERMS,
+        "sandbox": {
+            "inputs": crate::emotion::SANDBOX_INPUTS,
+            "outputs": crate::emotion::SANDBOX_OUTPUTS,
+        },
         "frame": {
             "len": FRAME_LEN,
             "header": FRAME_HEADER,

@@ -19,8 +19,10 @@
 //! while !a.finished() { a.run(100).unwrap(); }
 //! while !c.finished() { c.run(100).unwrap(); }
 //! while !b.finished() { b.run(100).unwrap(); }
-//! let (ra, rb, rc) = (a.take_rows(), b.take_rows(), c.take_rows());
-//! assert_eq!(ra[1..], rb[1..]);
+//! // Rows as CSV lines: the losses are NaN before the first update, and NaN != NaN.
+//! let lines = |t: &mut Trainer| t.take_rows().iter().map(|r| r.csv_line()).collect::<Vec<_>>();
+//! let (ra, rb, rc) = (lines(&mut a), lines(&mut b), lines(&mut c));
+//! assert_eq!(ra, rb);
 //! assert_eq!(rc, rb[1..]); // the restored run continues with episode 2
 //! ```
 

@@ -37,6 +37,22 @@ pub fn resolve_config(preset: &str, overrides_json: &str) -> Result<String, JsEr
     Ok(cfg.to_json())
 }
 
+/// The emotion sandbox: eqs. 10-14 over a hand-made sequence of episodes (see
+/// [`crate::emotion::sequence`]), with the emotion weights and rewards of `config_json` (a full
+/// or partial config). Inputs and outputs follow `schema.sandbox`.
+#[wasm_bindgen]
+pub fn emotion_sequence(config_json: &str, inputs: Vec<f64>) -> Result<Vec<f64>, JsError> {
+    let cfg = Config::from_json(config_json).map_err(js)?;
+    crate::emotion::sequence(
+        cfg.emotion,
+        cfg.reward.search_bonus,
+        cfg.reward.obstacle_penalty,
+        N_CHASERS,
+        &inputs,
+    )
+    .map_err(js)
+}
+
 /// You steer the target against the current chasers (greedy), with the emotion panel live.
 struct Play {
     sc: Scenario,

@@ -146,7 +146,7 @@ fn killed_and_interrupted_runs_resume_to_the_same_csv() {
     );
 
     // SIGINT: a snapshot at the next episode end, exit 130, then the same resume.
-    let mut child = spawn(&train_args(&stopped, "400", "1000"));
+    let child = spawn(&train_args(&stopped, "400", "1000"));
     let t0 = Instant::now();
     while std::fs::read_to_string(stopped.join("episodes.csv")).map_or(0, |t| t.lines().count())
         < 20

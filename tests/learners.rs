@@ -282,3 +282,78 @@ fn corrupt_or_mismatched_checkpoints_are_refused_and_change_nothing() {
         "a refused load left the model as it was"
     );
 }
+
+/// `maddpg_e::adam::Adam` must step exactly as candle's `AdamW` with `weight_decay: 0` (the
+/// optimizer every earlier run used), bit for bit, and change its learning rate the same way.
+#[test]
+fn our_adam_steps_as_candle_adamw_bit_for_bit() {
+    use candle_nn::{AdamW, Optimizer, ParamsAdamW};
+    use maddpg_e::adam::Adam;
+    let mut rng = Rng::new(11);
+    let mut init = vec![0f32; 3 * 7];
+    rng.fill_uniform(&mut init, 1.0);
+    let make = || {
+        Var::from_tensor(&Tensor::from_vec(init.clone(), (3, 7), &Device::Cpu).unwrap()).unwrap()
+    };
+    let (a, b) = (make(), make());
+    let mut ours = Adam::new(vec![a.clone()], 0.01).unwrap();
+    let params = ParamsAdamW {
+        lr: 0.01,
+        weight_decay: 0.0,
+        ..ParamsAdamW::default()
+    };
+    let mut theirs = AdamW::new(vec![b.clone()], params).unwrap();
+    for step in 0..20 {
+        if step == 10 {
+            ours.set_learning_rate(1e-3);
+            theirs.set_learning_rate(1e-3);
+        }
+        let mut target = vec![0f32; 3 * 7];
+        rng.fill_normal(&mut target, 1.0);
+        let t = Tensor::from_vec(target, (3, 7), &Device::Cpu).unwrap();
+        let loss = |w: &Var| {
+            (w.as_tensor() - &t)
+                .unwrap()
+                .sqr()
+                .unwrap()
+                .sum_all()
+                .unwrap()
+        };
+        ours.step(&loss(&a).backward().unwrap()).unwrap();
+        theirs.step(&loss(&b).backward().unwrap()).unwrap();
+        let (x, y): (Vec<f32>, Vec<f32>) = (
+            a.as_tensor().flatten_all().unwrap().to_vec1().unwrap(),
+            b.as_tensor().flatten_all().unwrap().to_vec1().unwrap(),
+        );
+        assert_eq!(
+            x.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            y.iter().map(|v| v.to_bits()).collect::<Vec<_>>(),
+            "step {step}"
+        );
+    }
+    assert_eq!(ours.steps(), 20);
+}
+
+/// A trainer restored from a snapshot of another algorithm's trainer, or from a cut file, is
+/// refused with an error, never a panic.
+#[test]
+fn corrupt_and_foreign_snapshots_are_refused() {
+    let mut cfg = Config::preset("browser").unwrap();
+    cfg.train.episodes = 3;
+    cfg.train.algorithm = Algorithm::MaddpgIcm;
+    let mut tr = Trainer::new(cfg).unwrap();
+    assert!(
+        tr.snapshot().is_err(),
+        "no snapshot before an episode has ended"
+    );
+    tr.run_episode().unwrap();
+    let bytes = tr.snapshot().unwrap();
+    assert!(Trainer::restore(&bytes[..bytes.len() / 2]).is_err());
+    assert!(Trainer::restore(b"not a snapshot").is_err());
+    let model = tr.save_checkpoint().unwrap();
+    let err = Trainer::restore(&model).err().unwrap().to_string();
+    assert!(err.contains("format"), "{err}");
+    let restored = Trainer::restore(&bytes).unwrap();
+    assert_eq!(restored.episodes_done(), 1);
+    assert_eq!(restored.total_steps(), tr.total_steps());
+}

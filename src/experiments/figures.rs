@@ -14,7 +14,7 @@ use plotters::prelude::*;
 
 use crate::error::{Error, Result};
 use crate::experiments::curve::Curve;
-use crate::experiments::summary::{mean_std, AlgoSummary};
+use crate::experiments::summary::{band, AlgoSummary, Band};
 
 /// One algorithm's runs.
 pub struct Series<'a> {
@@ -60,23 +60,8 @@ fn plot_err<E: std::fmt::Debug>(e: E) -> Error {
     Error::Input(format!("cannot draw a figure: {e:?}"))
 }
 
-/// Per block: (last episode, mean over seeds, std over seeds).
-type Band = Vec<(f64, f64, f64)>;
-
 /// A named, coloured band.
 type Line = (String, RGBColor, Band);
-
-/// The [`Band`] of `col` over the blocks all seeds have.
-fn band(curves: &[&Curve], col: &str) -> Band {
-    let n = curves.iter().map(|c| c.blocks.len()).min().unwrap_or(0);
-    (0..n)
-        .map(|k| {
-            let xs: Vec<f64> = curves.iter().map(|c| c.blocks[k].get(col)).collect();
-            let (m, s) = mean_std(&xs);
-            (curves[0].blocks[k].last_episode as f64, m, s)
-        })
-        .collect()
-}
 
 fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);

@@ -4,4 +4,5 @@
 pub mod curve;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod figures;
+pub mod reference;
 pub mod summary;

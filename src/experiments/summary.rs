@@ -123,6 +123,21 @@ pub fn mean_std(xs: &[f64]) -> (f64, f64) {
     (m, var.sqrt())
 }
 
+/// Per block: (last episode, mean over seeds, std over seeds).
+pub type Band = Vec<(f64, f64, f64)>;
+
+/// The [`Band`] of column `col` over the blocks every seed's curve has.
+pub fn band(curves: &[&Curve], col: &str) -> Band {
+    let n = curves.iter().map(|c| c.blocks.len()).min().unwrap_or(0);
+    (0..n)
+        .map(|k| {
+            let xs: Vec<f64> = curves.iter().map(|c| c.blocks[k].get(col)).collect();
+            let (m, s) = mean_std(&xs);
+            (curves[0].blocks[k].last_episode as f64, m, s)
+        })
+        .collect()
+}
+
 /// The greedy success that counts a seed as solved.
 pub const SOLVED: f64 = 0.6;
 

@@ -409,6 +409,13 @@ pub fn gather(out: &Path) -> Result<(), Error> {
                 .collect(),
         })
         .collect();
+    let refs: Vec<(&str, Vec<&Curve>)> = series
+        .iter()
+        .map(|s| (s.algorithm, s.curves.clone()))
+        .collect();
+    let reference =
+        maddpg_e::experiments::reference::reference_json(experiments[0], &command, &refs);
+    run::write_atomic(out, "reference.json", (reference + "\n").as_bytes())?;
     let figs = figures::write_all(out, &series, &algos, experiments[0]);
     eprintln!(
         "compare: {} finished runs summarised in {}/summary.md{}",

@@ -209,6 +209,7 @@ pub fn train_in(
         .map_err(|e| io(dir, EPISODES, e))?;
     let mut csv = std::io::BufWriter::new(file);
     let every = tr.cfg.train.checkpoint_every;
+    let mut snaps = SnapshotStats::default();
     progress(tr.episodes_done());
     while !tr.finished() {
         tr.run_episode()?;
@@ -221,7 +222,9 @@ pub fn train_in(
         if (n % every == 0 || stop) && !tr.finished() {
             // The CSV reaches the snapshot's episode before the snapshot exists.
             csv.flush().map_err(|e| io(dir, EPISODES, e))?;
+            let t = Instant::now();
             maddpg_e::snapshot::write_file(&tr.snapshot_parts()?, &dir.join(SNAPSHOT))?;
+            snaps.record(t.elapsed().as_secs_f64(), &dir.join(SNAPSHOT));
         }
         if stop && !tr.finished() {
             return Ok(Outcome::Interrupted(n));
@@ -229,7 +232,24 @@ pub fn train_in(
     }
     csv.flush().map_err(|e| io(dir, EPISODES, e))?;
     drop(csv);
-    finish(&tr, dir, resumed_from, t0.elapsed().as_secs_f64()).map(Outcome::Finished)
+    finish(&tr, dir, resumed_from, t0.elapsed().as_secs_f64(), &snaps).map(Outcome::Finished)
+}
+
+/// Snapshots written in this sitting: how many, the slowest write and the largest file.
+#[derive(Default)]
+struct SnapshotStats {
+    writes: usize,
+    max_seconds: f64,
+    max_bytes: u64,
+}
+
+impl SnapshotStats {
+    fn record(&mut self, secs: f64, path: &Path) {
+        self.writes += 1;
+        self.max_seconds = self.max_seconds.max(secs);
+        let bytes = std::fs::metadata(path).map_or(0, |m| m.len());
+        self.max_bytes = self.max_bytes.max(bytes);
+    }
 }
 
 /// The model, the curve, the greedy evaluation and the summary of a run that has finished.
@@ -238,6 +258,7 @@ fn finish(
     dir: &Path,
     resumed_from: usize,
     secs: f64,
+    snaps: &SnapshotStats,
 ) -> Result<serde_json::Value, Error> {
     write_atomic(dir, MODEL, &tr.save_checkpoint()?)?;
     let text = std::fs::read_to_string(dir.join(EPISODES))?;
@@ -278,6 +299,9 @@ fn finish(
         "env_steps": tr.total_steps(),
         "update_rounds": tr.updates(),
         "resumed_from_episode": resumed_from,
+        "checkpoint_writes": snaps.writes,
+        "checkpoint_seconds_max": (snaps.max_seconds * 1000.0).round() / 1000.0,
+        "checkpoint_bytes_max": snaps.max_bytes,
         "seconds": (secs * 10.0).round() / 10.0,
     });
     write_atomic(dir, SUMMARY, (summary.to_string() + "\n").as_bytes())?;

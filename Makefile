@@ -16,7 +16,7 @@ PY := $(VENV)/bin/python
 
 .PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm \
         test-browser tools-chromium tools-cluster test-cluster \
-        mpe2-fixtures bench-env bench-update learn-browser bench-browser
+        mpe2-fixtures bench-env bench-update learn-browser bench-browser bench-first-chart reference
 
 serve: tools pkg
 	cd www && npx vite --port $(PORT)
@@ -113,9 +113,19 @@ learn-browser:
 	     --algo $$0 --criterion $$1 --seed $$2 --out runs/browser-$$0-$$1-s$$2 >> runs/browser-summary.jsonl'
 	@cat runs/browser-summary.jsonl
 
+# The page's reference curves: the comparison in results/browser-fixed1 (regenerate it with the
+# command in its summary.md, or `compare --resume results/browser-fixed1`), copied as gather wrote it.
+reference:
+	cargo run --release --quiet --bin maddpg-e -- compare --gather results/browser-fixed1 > /dev/null
+	mkdir -p www/public/reference
+	cp results/browser-fixed1/reference.json www/public/reference/fixed1.json
+
 bench-update:
 	cargo build --release --quiet --bin maddpg-e
 	@for b in 1024 256; do RAYON_NUM_THREADS=1 target/release/maddpg-e bench-update --batch $$b --rounds 200; done
 
 bench-browser: tools-chromium dist
 	node tests/browser/bench.mjs
+
+bench-first-chart: tools-chromium dist
+	node tests/browser/first-chart.mjs

@@ -124,10 +124,13 @@ impl Playground {
         Ok(self.tr.evaluate(1, seed as u64, true).map_err(js)?.frames)
     }
 
-    /// Merges `overrides_json` over the current config; it applies from the next episode.
-    pub fn apply(&mut self, overrides_json: &str) -> Result<(), JsError> {
+    /// Merges `overrides_json` over the current config; it applies from the next episode to
+    /// start, whose number is returned (the page marks it on the charts).
+    pub fn apply(&mut self, overrides_json: &str) -> Result<u32, JsError> {
         let cfg = self.tr.cfg.merge_json(overrides_json).map_err(js)?;
-        self.tr.update_config(cfg).map_err(js)
+        self.tr.update_config(cfg).map_err(js)?;
+        let running = if self.tr.between_episodes() { 0 } else { 1 };
+        Ok((self.tr.episodes_done() + 1 + running) as u32)
     }
 
     /// The full current config as JSON.

@@ -97,3 +97,65 @@ fn default_weights_follow_eq11() {
     assert_eq!(s.e, 1);
     assert!((s.c - 0.5).abs() < 1e-15);
 }
+
+/// The sandbox (the page's hand-made sequences) is the same module: the seven-episode sequence
+/// gives what `Emotion` gives episode by episode, and bad counts are errors naming the episode.
+#[test]
+fn the_sandbox_sequence_is_the_training_module_and_names_bad_counts() {
+    use maddpg_e::emotion::{sequence, SANDBOX_OUTPUTS};
+    let eps = [
+        (1, 0, -0.05),
+        (0, 1, -0.08),
+        (3, 0, 0.0),
+        (0, 0, -0.02),
+        (2, 2, -0.1),
+    ];
+    let inputs: Vec<f64> = eps
+        .iter()
+        .flat_map(|&(j, f, r)| [j as f64, f as f64, r])
+        .collect();
+    let out = sequence(EmotionConfig::default(), 10.0, -2.0, 3, &inputs).unwrap();
+    let mut em = Emotion::new(EmotionConfig::default(), 10.0, -2.0);
+    let w = SANDBOX_OUTPUTS.len();
+    for (m, &(j, f, r)) in eps.iter().enumerate() {
+        let k_sad = 3 - j;
+        let r_sad = if k_sad == 0 { 0.0 } else { r };
+        let s = em.finish_episode(&EpisodeCounts {
+            k_joy: j,
+            k_sad,
+            k_fear: f,
+            r_sad,
+        });
+        let row = &out[m * w..(m + 1) * w];
+        assert_eq!(
+            row,
+            &[
+                k_sad as f64,
+                s.h_change,
+                s.h_prev,
+                s.h,
+                s.e as f64,
+                s.rho,
+                s.c_raw,
+                s.c
+            ]
+        );
+    }
+    let err = sequence(
+        EmotionConfig::default(),
+        10.0,
+        -2.0,
+        3,
+        &[0.0, 0.0, 0.0, 4.0, 0.0, 0.0],
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(
+        err.contains("episode 2: K_joy = 4 is not a whole number in [0, 3]"),
+        "{err}"
+    );
+    let err = sequence(EmotionConfig::default(), 10.0, -2.0, 3, &[0.0, 0.0, 0.5])
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("r_sad = 0.5"), "{err}");
+}

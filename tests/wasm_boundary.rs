@@ -33,7 +33,8 @@ fn playground_trains_in_chunks_and_exports_rows_of_the_schema_width() {
     pg.load_model(&bytes).unwrap();
     assert!(pg.load_model(b"junk").is_err());
     assert!(pg.apply(r#"{"emotion": {"phi": 2}}"#).is_err());
-    pg.apply(r#"{"emotion": {"phi": 0.5}}"#).unwrap();
+    // Training has ended between episodes: the change applies from the next one to start.
+    assert_eq!(pg.apply(r#"{"emotion": {"phi": 0.5}}"#).unwrap(), 4);
     // Play mode.
     pg.play_start(1);
     for _ in 0..5 {
@@ -51,4 +52,18 @@ fn bad_presets_and_overrides_are_errors() {
     let cfg: serde_json::Value =
         serde_json::from_str(&resolve_config("browser", "{}").unwrap()).unwrap();
     assert_eq!(cfg["train"]["episodes"], 3000);
+}
+
+#[wasm_bindgen_test]
+fn the_sandbox_runs_eqs_10_to_14_and_refuses_bad_counts() {
+    use maddpg_e::wasm::emotion_sequence;
+    let s: serde_json::Value = serde_json::from_str(&schema()).unwrap();
+    let width = s["sandbox"]["outputs"].as_array().unwrap().len();
+    // success, failure: H_1 = 1 * 1 * 10 + 0.5 * 2 * (-0.05) = 9.95; H_2 = 9.95 - 0.075.
+    let out = emotion_sequence("{}", vec![1.0, 0.0, -0.05, 0.0, 0.0, -0.05]).unwrap();
+    assert_eq!(out.len(), 2 * width);
+    assert!((out[3] - 9.95).abs() < 1e-12 && (out[width + 3] - 9.875).abs() < 1e-12);
+    assert!(emotion_sequence("{}", vec![4.0, 0.0, 0.0]).is_err());
+    assert!(emotion_sequence("{}", vec![1.0, 0.0]).is_err());
+    assert!(emotion_sequence(r#"{"emotion": {"k": 9}}"#, vec![1.0, 0.0, 0.0]).is_err());
 }

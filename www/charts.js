@@ -94,6 +94,74 @@ function markPlugin(getMarks) {
   };
 }
 
+/**
+ * Draws a shipped reference (mean and one-standard-deviation band per algorithm, see
+ * reference.js) under a chart's live series, lighter and dashed. `pick(ref)` gives
+ * `[{ name, x, mean, std }]` for this chart, already in its units.
+ */
+function referencePlugin(pick, scale) {
+  return {
+    hooks: {
+      draw: [
+        (u) => {
+          const curves = pick();
+          if (!curves.length) return;
+          const { ctx } = u;
+          ctx.save();
+          ctx.beginPath();
+          ctx.rect(u.bbox.left, u.bbox.top, u.bbox.width, u.bbox.height);
+          ctx.clip();
+          for (const c of curves) {
+            const px = (i) => u.valToPos(c.x[i], 'x', true);
+            const py = (v) => u.valToPos(v, scale, true);
+            const ok = c.x.map((_, i) => Number.isFinite(c.mean[i]));
+            const color = RUN_COLORS[c.name] || '#777';
+            ctx.fillStyle = `${color}22`;
+            ctx.beginPath();
+            let first = true;
+            c.x.forEach((_, i) => {
+              if (!ok[i]) return;
+              const y = py(c.mean[i] + (c.std[i] || 0));
+              if (first) ctx.moveTo(px(i), y); else ctx.lineTo(px(i), y);
+              first = false;
+            });
+            for (let i = c.x.length - 1; i >= 0; i--) if (ok[i]) ctx.lineTo(px(i), py(c.mean[i] - (c.std[i] || 0)));
+            ctx.closePath();
+            ctx.fill();
+            ctx.strokeStyle = `${color}aa`;
+            ctx.setLineDash([6, 4]);
+            ctx.lineWidth = 1.5;
+            ctx.beginPath();
+            first = true;
+            c.x.forEach((_, i) => {
+              if (!ok[i]) return;
+              if (first) ctx.moveTo(px(i), py(c.mean[i])); else ctx.lineTo(px(i), py(c.mean[i]));
+              first = false;
+            });
+            ctx.stroke();
+          }
+          ctx.restore();
+        },
+      ],
+    },
+  };
+}
+
+/** Per series, the index of its latest value (legends show it when nothing is hovered). */
+function latestIdxs(u) {
+  return u.data.map((col) => {
+    for (let i = col.length - 1; i >= 0; i--) if (col[i] != null) return i;
+    return null;
+  });
+}
+
+/** What each chart draws of a reference: the column, a scale factor and which algorithms. */
+const REFERENCE_OF = {
+  reward: { col: 'return_ext', k: 1 },
+  score: { col: 'score', k: 20 }, // score 5 per success -> %
+  emotion: { col: 'H', k: 1, only: 'maddpg-e' },
+};
+
 export class Charts {
   constructor(els, onHover) {
     this.els = els;
@@ -102,31 +170,83 @@ export class Charts {
     this.marks = [];
     this.runs = [];
     this.signature = '';
+    this.reference = null;
+  }
+
+  /** The shipped reference (reference.js), drawn under the live curves; null for none. */
+  setReference(ref) {
+    this.reference = ref;
+    if (this.runs.length) this.setup(this.runs);
+  }
+
+  /** The reference curves of chart `key`, in its units. */
+  referenceCurves(key) {
+    const ref = this.reference;
+    const what = REFERENCE_OF[key];
+    if (!ref || !what) return [];
+    return Object.entries(ref.algorithms)
+      .filter(([name]) => !what.only || name === what.only)
+      .map(([name, a]) => ({
+        name,
+        x: a.episode,
+        mean: a.columns[what.col].mean.map((v) => (v == null ? NaN : v * what.k)),
+        std: a.columns[what.col].std.map((v) => (v == null ? 0 : v * what.k)),
+      }));
+  }
+
+  referenceExtent(key) {
+    let lo = Infinity;
+    let hi = -Infinity;
+    let xmax = 0;
+    for (const c of this.referenceCurves(key)) {
+      c.mean.forEach((m, i) => {
+        if (!Number.isFinite(m)) return;
+        lo = Math.min(lo, m - c.std[i]);
+        hi = Math.max(hi, m + c.std[i]);
+      });
+      xmax = Math.max(xmax, ...c.x);
+    }
+    return { lo, hi, xmax };
   }
 
   width(el) {
     return Math.max(280, el.clientWidth || 600);
   }
 
-  make(key, title, series, axes, height = 190) {
+  make(key, title, series, axes, height = 190, refScale = 'y') {
     const el = this.els[key];
     if (this.plots[key]) this.plots[key].destroy();
     el.innerHTML = '';
+    const ext = () => this.referenceExtent(key);
+    const widen = (lo, hi) => {
+      const e = ext();
+      const a = Math.min(lo ?? Infinity, e.lo);
+      const b = Math.max(hi ?? -Infinity, e.hi);
+      if (!Number.isFinite(a) || !Number.isFinite(b)) return [lo ?? 0, hi ?? 1];
+      const pad = (b - a) * 0.05 || 1;
+      return [a - pad, b + pad];
+    };
+    const scales = {
+      x: { time: false, range: (u, lo, hi) => [Math.min(lo ?? 0, 0), Math.max(hi ?? 1, ext().xmax, 1)] },
+      [refScale]: { range: (u, lo, hi) => widen(lo, hi) },
+    };
     const opts = {
       title,
       width: this.width(el),
       height,
-      scales: { x: { time: false } },
+      scales,
       series: [{ label: 'episode' }, ...series],
       axes: [{ label: 'episode' }, ...axes],
       legend: { live: true },
       cursor: { sync: { key: 'episodes' } },
-      plugins: [markPlugin(() => this.marks)],
+      plugins: [markPlugin(() => this.marks), referencePlugin(() => this.referenceCurves(key), refScale)],
       hooks: {
         setCursor: [
           (u) => {
             const i = u.cursor.idx;
             if (i != null && u.data[0][i] != null) this.onHover(Math.round(u.data[0][i]));
+            // Nothing hovered: the legend shows each series' latest value, not "--".
+            else if (i == null) queueMicrotask(() => u.setLegend({ idxs: latestIdxs(u) }, false));
           },
         ],
       },
@@ -157,12 +277,12 @@ export class Charts {
       this.make('score', 'Success and search time', [
         line('success % (rolling 100)', '#1e8e3e', { scale: '%' }),
         line('search time s (smoothed)', '#b36b00', { scale: 's' }),
-      ], [{ label: '%', scale: '%' }, { label: 's', scale: 's', side: 1 }]);
+      ], [{ label: '%', scale: '%' }, { label: 's', scale: 's', side: 1 }], 190, '%');
       this.make('emotion', 'Emotion per episode: H, E, C (eqs. 10-14)', [
         line('H', '#6a3d9a', { scale: 'H' }),
         { label: 'E', stroke: '#e31a1c', scale: 'EC', width: 0, points: { show: true, size: 3 } },
         line('C', '#ff7f00', { scale: 'EC' }),
-      ], [{ label: 'H', scale: 'H' }, { label: 'E, C', scale: 'EC', side: 1 }]);
+      ], [{ label: 'H', scale: 'H' }, { label: 'E, C', scale: 'EC', side: 1 }], 190, 'H');
       this.make('loss', 'Losses', [
         line('critic', '#444'), line('actor', '#999'), line('icm', '#c0392b'),
       ], [{ label: 'loss' }], 150);
@@ -173,7 +293,15 @@ export class Charts {
   redraw() {
     const runs = this.runs;
     if (!runs.length) return;
-    const set = (key, x, ys) => this.plots[key] && this.plots[key].setData(bucket(x, ys));
+    const set = (key, x, ys) => {
+      const p = this.plots[key];
+      if (!p) return;
+      // Before any row, two empty points span the reference so that it is drawn at once.
+      if (!x.length && this.reference) {
+        p.setData([[0, this.referenceExtent(key).xmax || 1], ...ys.map(() => [null, null])]);
+      } else p.setData(bucket(x, ys));
+      if (p.cursor.idx == null) p.setLegend({ idxs: latestIdxs(p) }, false);
+    };
     if (runs.length > 1) {
       const n = Math.max(...runs.map((r) => r.n));
       const x = Array.from({ length: n }, (_, i) => i + 1);

@@ -1,20 +1,19 @@
-// The page: controls, the arena animation, charts and the emotion explainer. Training happens
-// in module workers (worker.js); every array layout comes from the Rust schema they send.
+// The page: controls, the arena animation, charts, the emotion panel and sandbox. Training
+// happens in module workers (worker.js); every array layout comes from the Rust schema they
+// send. One concern per module: url.js (the address and its checks), arena.js, charts.js,
+// reference.js (the shipped curves), explainer.js (eqs. 10-14 for one episode), sandbox.js,
+// controls.js (sliders, the presets table, downloads).
 import { MSG, STEPS_PER_SECOND } from './protocol.js';
 import { Arena } from './arena.js';
 import { Charts, Run } from './charts.js';
+import { SLIDERS, SEED_MAX, checkParams, droppedNotice, writeUrl as replaceUrl } from './url.js';
+import { loadReference, describe } from './reference.js';
+import { renderExplainer, playRow } from './explainer.js';
+import { Sandbox } from './sandbox.js';
+import { buildSliders, renderPresets, download, csvText } from './controls.js';
 
 const $ = (id) => document.getElementById(id);
 const ALGOS = ['maddpg', 'maddpg-icm', 'maddpg-e'];
-// Sliders: [url key, config path, label, min, max, step]
-const SLIDERS = [
-  ['phi', ['emotion', 'phi'], 'φ (joy weight)', 0, 1, 0.05],
-  ['delta', ['emotion', 'delta'], 'δ (fear weight)', 0, 1, 0.05],
-  ['omega', ['emotion', 'omega'], 'ω (sadness weight)', 0, 1, 0.05],
-  ['k', ['emotion', 'k'], 'k (eq. 14)', 0, 1, 0.05],
-  ['lambda', ['reward', 'lambda'], 'λ (crowding penalty)', 0, 1, 0.01],
-  ['noise', ['train', 'noise_start'], 'exploration σ at start', 0, 1, 0.01],
-];
 
 const state = {
   schema: null,
@@ -27,31 +26,33 @@ const state = {
   view: { kind: 'none', frames: null, t0: 0, prev: null, cur: null, tCur: 0 },
   lastRow: null,
   rafIntervals: [],
+  reference: null,
+  dropped: [],
 };
 window.__playground = state; // for the browser tests and the benchmark
 
-// ---- URL: the whole configuration and seed, so that a link reproduces a run -------------
-const params = new URLSearchParams(location.search);
-function readUrl() {
-  if (params.has('algo')) $('algorithm').value = params.get('algo');
-  if (params.has('exp')) $('experiment').value = params.get('exp');
-  if (params.has('preset')) $('preset').value = params.get('preset');
-  if (params.has('seed')) $('seed').value = params.get('seed');
-  if (params.has('speed')) $('speed').value = params.get('speed');
+// ---- URL: checked once on arrival; bad values fall back to defaults, named in a notice ------
+const arrival = checkParams(new URLSearchParams(location.search));
+const urlSliders = arrival.ok.sliders; // slider values from the address, until sliders exist
+state.dropped = arrival.dropped;
+function applyUrl() {
+  const o = arrival.ok;
+  if (o.algo) $('algorithm').value = o.algo;
+  if (o.exp) $('experiment').value = o.exp;
+  if (o.preset) $('preset').value = o.preset;
+  if (o.seed) $('seed').value = o.seed;
+  if (o.speed) $('speed').value = o.speed;
 }
 function writeUrl() {
-  const p = new URLSearchParams();
-  p.set('algo', $('algorithm').value);
-  p.set('exp', $('experiment').value);
-  p.set('preset', $('preset').value);
-  p.set('seed', $('seed').value);
-  p.set('speed', $('speed').value);
+  const v = {
+    algo: $('algorithm').value, exp: $('experiment').value, preset: $('preset').value,
+    seed: $('seed').value, speed: $('speed').value,
+  };
   for (const [key] of SLIDERS) {
     const el = $(`slider-${key}`);
-    if (el) p.set(key, el.value);
-    else if (params.has(key)) p.set(key, params.get(key));
+    v[key] = el ? el.value : urlSliders[key];
   }
-  history.replaceState(null, '', `${location.pathname}?${p}`);
+  replaceUrl(v);
 }
 
 function setPath(obj, path, value) {
@@ -59,6 +60,7 @@ function setPath(obj, path, value) {
   path.slice(0, -1).forEach((k) => (o = o[k] = o[k] || {}));
   o[path[path.length - 1]] = value;
 }
+const getPath = (obj, path) => path.reduce((o, k) => (o == null ? o : o[k]), obj);
 
 /** The config fields this page sets over the preset. */
 function overrides(algorithm = $('algorithm').value) {
@@ -66,7 +68,7 @@ function overrides(algorithm = $('algorithm').value) {
   const o = { train: { algorithm, seed }, task: { start: $('experiment').value } };
   for (const [key, path] of SLIDERS) {
     const el = $(`slider-${key}`);
-    const v = el ? el.value : params.get(key);
+    const v = el ? el.value : urlSliders[key];
     if (v != null && v !== '') setPath(o, path, Number(v));
   }
   return o;
@@ -78,9 +80,8 @@ function showError(msg) {
 
 function validSeed() {
   const v = $('seed').value;
-  const n = Number(v);
-  if (!/^\d+$/.test(v) || n > 4294967295) {
-    showError(`seed = ${v} is outside [0, 4294967295] (a whole number)`);
+  if (!/^\d+$/.test(v) || Number(v) > SEED_MAX) {
+    showError(`seed = ${v} is outside [0, ${SEED_MAX}] (a whole number)`);
     return false;
   }
   return true;
@@ -105,11 +106,17 @@ function startRuns() {
   state.lastRow = null;
   $('episode-count').textContent = '0';
   $('success-rate').textContent = '–';
+  $('follow-wrap').hidden = !state.compare;
+  $('compare-note').hidden = !state.compare;
+  if (state.compare) {
+    $('compare-note').textContent = `Training MADDPG, MADDPG-ICM and MADDPG-E side by side on seed ${$('seed').value}, `
+      + 'one worker each; Pause stops all three, and the arena follows the run you pick.';
+  }
 }
 
-/** The worker whose frames the arena shows: MADDPG-E in compare mode. */
+/** The worker whose frames the arena shows: the followed one in compare mode. */
 function viewIndex() {
-  return state.compare ? ALGOS.indexOf('maddpg-e') : 0;
+  return state.compare ? ALGOS.indexOf($('follow').value) : 0;
 }
 
 function broadcast(msg) {
@@ -120,12 +127,18 @@ function onWorker(i, m) {
   switch (m.type) {
     case MSG.READY:
       if (!state.schema) init(m.schema);
-      if (i === viewIndex()) state.config = m.config;
+      if (i === viewIndex()) {
+        state.config = m.config;
+        noticeDropped();
+      }
       state.runs[i] = new Run(state.runNames[i], m.schema.metrics.columns);
       if (state.runs.filter(Boolean).length === state.workers.length) {
         charts.setup(state.runs);
-        buildSliders(state.config);
-        renderPresets();
+        charts.redraw();
+        markFirstChart();
+        buildSliders($('sliders'), state.config, onSlider);
+        renderPresets($('presets'), state.schema.presets);
+        sandbox.refresh();
       }
       state.workers[i].postMessage({ type: MSG.MODE, mode: $('speed').value });
       if (state.pendingStart) state.workers[i].postMessage({ type: MSG.START });
@@ -139,7 +152,7 @@ function onWorker(i, m) {
       if (i === viewIndex()) {
         const r = state.runs[i];
         state.lastRow = r.n - 1;
-        renderExplainer(r.row(r.n - 1));
+        renderExplainer($('explainer'), $('ex-episode'), r.row(r.n - 1), state.config);
         const recent = r.data.score.slice(-100);
         $('success-rate').textContent = `${Math.round((100 * recent.filter((s) => s > 0).length) / recent.length)} %`;
       }
@@ -156,7 +169,7 @@ function onWorker(i, m) {
       if (i === viewIndex()) showFrames(m.frames, m.kind);
       break;
     case MSG.EMOTION:
-      renderPlayEmotion(m.terms);
+      renderExplainer($('explainer'), $('ex-episode'), playRow(m.terms, state.schema.emotion_terms), state.config);
       break;
     case MSG.SAVED:
       download(new Blob([m.bytes], { type: 'application/octet-stream' }),
@@ -173,12 +186,25 @@ function onWorker(i, m) {
         charts.marks = state.marks;
       }
       break;
+    case MSG.SANDBOXED:
+      if (i === viewIndex()) sandbox.show(state.schema, m);
+      break;
     case MSG.ERROR:
       showError(m.message);
       break;
     default:
       break;
   }
+}
+
+/** Once the preset's values are known: one notice naming every parameter the URL lost. */
+function noticeDropped() {
+  if (!state.dropped.length) return;
+  const text = droppedNotice(state.dropped, (s) => getPath(state.config, s[1]));
+  $('notice').textContent = `This link had values the page cannot use: ${text}.`;
+  $('notice').hidden = false;
+  state.dropped = [];
+  writeUrl();
 }
 
 const fmt = (x, d) => (Number.isFinite(x) ? x.toFixed(d) : '–');
@@ -203,6 +229,15 @@ function showFrames(frames, kind) {
   $('view-kind').textContent = { greedy: 'replaying a recent greedy episode', watch: 'watching training live', play: 'you are the target' }[kind];
 }
 
+/** The greedy replay's step counter: "step 12 of 29, caught" (or "not caught in 50"). */
+function stepLabel(frames, k, n) {
+  const f = state.schema.frame;
+  const step = frames[k * f.len + f.header.indexOf('step')];
+  const last = frames[(n - 1) * f.len + f.header.indexOf('searched_mask')];
+  const end = last > 0 ? `caught at step ${n - 1}` : `not caught in ${n - 1} steps`;
+  return `step ${step} of ${n - 1}, ${end}`;
+}
+
 let lastRaf = 0;
 function animate(now) {
   if (lastRaf) {
@@ -219,9 +254,11 @@ function animate(now) {
     const a = Math.min(k, v.n - 1);
     const b = Math.min(k + 1, v.n - 1);
     arena.draw(v.frames.subarray(a * len, (a + 1) * len), v.frames.subarray(b * len, (b + 1) * len), pos % 1, now);
+    $('step-count').textContent = stepLabel(v.frames, a, v.n);
   } else if (arena && v.cur) {
     const u = Math.min(1, (now - v.tCur) / stepMs);
     arena.draw(v.prev || v.cur, v.cur, u, now);
+    $('step-count').textContent = '';
   }
   if (state.dirty && now - (state.lastChart || 0) > 400) {
     charts.redraw();
@@ -231,112 +268,18 @@ function animate(now) {
   requestAnimationFrame(animate);
 }
 
-// ---- explainer ----------------------------------------------------------------------------------
-function renderExplainer(row) {
-  if (!row || !state.config) return;
-  const e = state.config.emotion;
-  const rJoy = state.config.reward.search_bonus;
-  const rFear = state.config.reward.obstacle_penalty;
-  const hPrev = row.H - row.H_change;
-  const rho = Math.abs(row.H) < e.zero_eps ? 1 : hPrev / row.H;
-  const rhoC = Math.min(e.rho_max, Math.max(e.rho_min, rho));
-  const n = (x, d = 3) => (Number.isFinite(x) ? Number(x).toFixed(d) : String(x));
-  $('ex-episode').textContent = String(row.episode);
-  const c14 = row.E === 1
-    ? `C = k·e<sup>ρ</sup> = ${n(e.k, 2)}·e<sup>${n(rhoC)}</sup> = <b>${n(row.C)}</b>`
-    : `C = ρ = <b>${n(row.C)}</b>`;
-  $('explainer').innerHTML = `
-    <p>K<sub>joy</sub> = ${row.K_joy} found the target, K<sub>sad</sub> = ${row.K_sad} did not,
-       K<sub>fear</sub> = ${row.K_fear} collided; r<sub>sad</sub> = ${n(row.r_sad, 4)}
-       (the sad chasers' mean −0.1·d).</p>
-    <p class="eq"><b>eq. 11</b> H<sup>change</sup> = φK<sub>joy</sub>r<sub>joy</sub> + δK<sub>fear</sub>r<sub>fear</sub> + ωK<sub>sad</sub>r<sub>sad</sub>
-       = ${n(e.phi, 2)}·${row.K_joy}·${n(rJoy, 0)} + ${n(e.delta, 2)}·${row.K_fear}·(${n(rFear, 0)}) + ${n(e.omega, 2)}·${row.K_sad}·(${n(row.r_sad, 4)})
-       = <b>${n(row.H_change)}</b></p>
-    <p class="eq"><b>eq. 10</b> H<sub>m</sub> = H<sub>m−1</sub> + H<sup>change</sup> = ${n(hPrev)} + ${n(row.H_change)} = <b>${n(row.H)}</b></p>
-    <p class="eq"><b>eq. 12</b> E = ${row.E} because H<sub>m</sub> ${row.E === 1 ? '&gt;' : '≤'} H<sub>m−1</sub></p>
-    <p class="eq"><b>eq. 14</b> ρ = H<sub>m−1</sub>/H<sub>m</sub> = ${n(rho)}${rhoC !== rho ? `, clamped to ${n(rhoC)}` : ''}; ${c14}
-       ${Number.isFinite(row.C_raw) && Math.abs(row.C_raw - row.C) > 1e-6 ? ` (unguarded: ${n(row.C_raw)})` : ''}</p>
-    <p class="eq"><b>eq. 13</b> this episode's rewards r<sup>e</sup> were scaled by ${row.episode === 1 ? '1 (episode 1)' : 'C'}:
-       intrinsic ${n(row.intrinsic_mean)} per step; return ${n(row.return_total, 2)} in all, ${n(row.return_ext, 2)} extrinsic.</p>
-    <p>Score ${row.score}, search time ${n(row.search_time, 1)} s, ${row.collisions} chaser-steps in collision.</p>`;
-}
-
-function renderPlayEmotion(t) {
-  const names = state.schema.emotion_terms;
-  const v = Object.fromEntries(names.map((k, i) => [k, t[i]]));
-  renderExplainer({
-    episode: 'now (play)', K_joy: v.K_joy, K_sad: v.K_sad, K_fear: v.K_fear, r_sad: v.r_sad,
-    H_change: v.H_change, H: v.H, E: v.E, C: v.C, C_raw: v.C, intrinsic_mean: NaN,
-    return_total: NaN, return_ext: NaN, score: v.K_joy > 0 ? 5 : 0, search_time: NaN, collisions: '–',
-  });
-}
-
 // ---- controls ---------------------------------------------------------------------------------
-function buildSliders(cfg) {
-  const box = $('sliders');
-  box.innerHTML = '';
-  for (const [key, path, label, min, max, step] of SLIDERS) {
-    const value = path.reduce((o, k) => o[k], cfg);
-    const id = `slider-${key}`;
-    const wrap = document.createElement('label');
-    wrap.innerHTML = `<span>${label}: <output id="${id}-out">${value}</output></span>
-      <input id="${id}" data-testid="${id}" type="range" min="${min}" max="${max}" step="${step}" value="${value}">`;
-    box.appendChild(wrap);
-    const input = wrap.querySelector('input');
-    input.addEventListener('input', () => ($(`${id}-out`).textContent = input.value));
-    input.addEventListener('change', () => {
-      const o = {};
-      setPath(o, path, Number(input.value));
-      broadcast({ type: MSG.APPLY, overrides: o });
-      writeUrl();
-    });
-  }
-}
-
-function renderPresets() {
-  const p = state.schema.presets;
-  const rows = [
-    ['episodes', (c) => c.train.episodes], ['batch size', (c) => c.train.batch_size],
-    ['replay capacity', (c) => c.train.replay_capacity], ['update every (steps)', (c) => c.train.update_every],
-    ['learning starts', (c) => c.train.learning_starts], ['actor lr', (c) => c.train.actor_lr],
-    ['critic lr', (c) => c.train.critic_lr], ['γ', (c) => c.train.gamma], ['τ', (c) => c.train.tau],
-    ['T (steps)', (c) => c.task.episode_len], ['search criterion', (c) => c.task.criterion],
-  ];
-  $('presets').innerHTML = `<tr><th></th><th>browser</th><th>paper</th></tr>${rows
-    .map(([k, f]) => `<tr><td>${k}</td><td>${f(p.browser)}</td><td>${f(p.paper)}</td></tr>`)
-    .join('')}`;
-}
-
-function download(blob, name) {
-  const a = document.createElement('a');
-  a.href = URL.createObjectURL(blob);
-  a.download = name;
-  document.body.appendChild(a);
-  a.click();
-  setTimeout(() => {
-    URL.revokeObjectURL(a.href);
-    a.remove();
-  }, 1000);
-}
-
-function exportCsv() {
-  const m = state.schema.metrics;
-  const lines = [m.columns.join(',')];
-  for (const run of state.runs) {
-    for (let i = 0; i < run.n; i++) {
-      lines.push(m.columns.map((c) => {
-        const v = run.data[c][i];
-        if (c === 'algorithm') return m.algorithm_codes[v];
-        if (c === 'experiment') return m.experiment_codes[v];
-        return Number.isFinite(v) ? String(v) : 'NaN';
-      }).join(','));
-    }
-  }
-  download(new Blob([`${lines.join('\n')}\n`], { type: 'text/csv' }), `episodes-${$('experiment').value}-seed${$('seed').value}.csv`);
+function onSlider(path, value) {
+  const o = {};
+  setPath(o, path, value);
+  broadcast({ type: MSG.APPLY, overrides: o });
+  writeUrl();
+  sandbox.refresh();
 }
 
 async function loadPretrained() {
-  const name = `${$('algorithm').value}-fixed1.safetensors`;
+  const algo = state.compare ? $('follow').value : $('algorithm').value;
+  const name = `${algo}-fixed1.safetensors`;
   try {
     const res = await fetch(`./models/${name}`);
     if (!res.ok) throw new Error(`no pretrained model ${name} (${res.status})`);
@@ -349,11 +292,51 @@ async function loadPretrained() {
   }
 }
 
+/** Load time to the first chart drawn with the reference (make bench-browser reports it). */
+function markFirstChart() {
+  if (!state.firstChartMs && state.reference && charts.plots.reward) state.firstChartMs = performance.now();
+}
+
+async function showReference() {
+  state.reference = await loadReference($('experiment').value);
+  charts.setReference(state.reference);
+  charts.redraw();
+  markFirstChart();
+  const sentence = describe(state.reference);
+  document.querySelectorAll('.chart-ref').forEach((el) => (el.textContent = sentence));
+}
+
+/** The sandbox's numbers come from the followed worker, with the current emotion weights. */
+function sandboxCompute(inputs, clamp) {
+  const w = state.workers[viewIndex()];
+  if (!w || !state.config) return;
+  const cfg = JSON.parse(JSON.stringify(state.config));
+  for (const [key, path] of SLIDERS) {
+    const el = $(`slider-${key}`);
+    if (el) setPath(cfg, path, Number(el.value));
+  }
+  if (!clamp) {
+    // The widest clamp the config allows: rho is left as eq. 14 has it.
+    cfg.emotion.rho_min = -100;
+    cfg.emotion.rho_max = 100;
+  }
+  w.postMessage({ type: MSG.SANDBOX, config: JSON.stringify(cfg), inputs });
+}
+
 const keys = new Set();
 function steerFromKeys() {
   const dx = (keys.has('ArrowRight') ? 1 : 0) - (keys.has('ArrowLeft') ? 1 : 0);
   const dy = (keys.has('ArrowUp') ? 1 : 0) - (keys.has('ArrowDown') ? 1 : 0);
   state.workers[viewIndex()].postMessage({ type: MSG.STEER, dx, dy });
+}
+
+function restart() {
+  if (!validSeed()) return false;
+  showError('');
+  writeUrl();
+  state.pendingStart = false;
+  startRuns();
+  return true;
 }
 
 function wire() {
@@ -366,21 +349,11 @@ function wire() {
     state.pendingStart = false;
     broadcast({ type: MSG.PAUSE });
   });
-  $('reset').addEventListener('click', () => {
-    if (!validSeed()) return;
-    state.pendingStart = false;
-    showError('');
-    startRuns();
+  $('reset').addEventListener('click', restart);
+  for (const id of ['algorithm', 'preset', 'seed']) $(id).addEventListener('change', restart);
+  $('experiment').addEventListener('change', () => {
+    if (restart()) showReference();
   });
-  for (const id of ['algorithm', 'experiment', 'preset', 'seed']) {
-    $(id).addEventListener('change', () => {
-      if (!validSeed()) return;
-      showError('');
-      writeUrl();
-      state.pendingStart = false;
-      startRuns();
-    });
-  }
   $('speed').addEventListener('change', () => {
     broadcast({ type: MSG.MODE, mode: $('speed').value });
     writeUrl();
@@ -393,14 +366,23 @@ function wire() {
     state.workers[viewIndex()].postMessage({ type: MSG.LOAD, bytes }, [bytes]);
     e.target.value = '';
   });
-  $('export-csv').addEventListener('click', exportCsv);
+  $('export-csv').addEventListener('click', () => download(
+    new Blob([csvText(state.schema.metrics, state.runs)], { type: 'text/csv' }),
+    `episodes-${$('experiment').value}-seed${$('seed').value}.csv`,
+  ));
   $('compare').addEventListener('click', () => {
     if (!validSeed()) return;
     state.compare = !state.compare;
     $('compare').setAttribute('aria-pressed', String(state.compare));
     $('algorithm').disabled = state.compare;
-    state.pendingStart = false;
+    // Compare starts at once: the three runs train as soon as their workers are up.
+    state.pendingStart = state.compare;
     startRuns();
+  });
+  $('follow').addEventListener('change', () => {
+    state.view = { kind: 'none', frames: null, t0: 0, prev: null, cur: null, tCur: 0 };
+    const r = state.runs[viewIndex()];
+    if (r && r.n) renderExplainer($('explainer'), $('ex-episode'), r.row(r.n - 1), state.config);
   });
   $('pretrained').addEventListener('click', loadPretrained);
   $('play').addEventListener('click', () => {
@@ -451,12 +433,15 @@ charts = new Charts(
   { reward: $('chart-reward'), score: $('chart-score'), emotion: $('chart-emotion'), loss: $('chart-loss') },
   (episode) => {
     const r = state.runs[viewIndex()];
-    if (r && episode >= 1 && episode <= r.n) renderExplainer(r.row(episode - 1));
+    if (r && episode >= 1 && episode <= r.n) renderExplainer($('explainer'), $('ex-episode'), r.row(episode - 1), state.config);
   },
 );
 state.charts = charts;
-readUrl();
+const sandbox = new Sandbox($('sandbox'), sandboxCompute);
+state.sandbox = sandbox;
+applyUrl();
 wire();
 startRuns();
-if (!params.has('algo')) loadPretrained(); // competent chasers in the first second
+showReference();
+if (!arrival.ok.algo) loadPretrained(); // competent chasers in the first second
 requestAnimationFrame(animate);

@@ -10,6 +10,7 @@
 //   LOAD   {bytes}              load a .safetensors model (the run goes on either way)
 //   PLAY   {on, seed}           steer the target yourself (training pauses)
 //   STEER  {dx, dy}             the direction you steer (arrow keys, touch)
+//   SANDBOX {config, inputs}    eqs. 10-14 over a hand-made episode sequence (schema.sandbox)
 // worker -> page
 //   READY  {schema, config}     the Playground exists; config is the full resolved config
 //   ROWS   {rows}               finished episodes, Float32Array of schema.metrics.columns each
@@ -19,12 +20,13 @@
 //   SAVED  {bytes}              model bytes
 //   LOADED {}                   a model was loaded
 //   APPLIED {episode}           the episode from which an APPLY takes effect
+//   SANDBOXED {outputs | error} the sandbox's H, E, C per episode (schema.sandbox.outputs)
 //   ERROR  {message}            the core's message; nothing computed is lost
 export const MSG = Object.freeze({
   INIT: 'init', START: 'start', PAUSE: 'pause', RESET: 'reset', APPLY: 'apply', MODE: 'mode',
-  SAVE: 'save', LOAD: 'load', PLAY: 'play', STEER: 'steer',
+  SAVE: 'save', LOAD: 'load', PLAY: 'play', STEER: 'steer', SANDBOX: 'sandbox',
   READY: 'ready', ROWS: 'rows', STATUS: 'status', FRAMES: 'frames', EMOTION: 'emotion',
-  SAVED: 'saved', LOADED: 'loaded', APPLIED: 'applied', ERROR: 'error',
+  SAVED: 'saved', LOADED: 'loaded', APPLIED: 'applied', SANDBOXED: 'sandboxed', ERROR: 'error',
 });
 
 export const STEPS_PER_SECOND = 10; // dt = 0.1 s: watch mode is real time

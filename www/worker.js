@@ -1,6 +1,6 @@
 // The training worker: owns one Playground (Rust, behind one handle), trains in chunks of a
 // few milliseconds and yields between them, so that commands take effect at once.
-import init, { Playground, schema } from '../pkg/maddpg_e.js';
+import init, { Playground, schema, emotion_sequence } from '../pkg/maddpg_e.js';
 import { MSG, STEPS_PER_SECOND } from './protocol.js';
 
 const CHUNK_MS = 6; // work per chunk before yielding
@@ -132,8 +132,7 @@ onmessage = async (e) => {
         status();
         break;
       case MSG.APPLY:
-        pg.apply(JSON.stringify(m.overrides));
-        post(MSG.APPLIED, { episode: pg.episodes_done() + 2 });
+        post(MSG.APPLIED, { episode: pg.apply(JSON.stringify(m.overrides)) });
         break;
       case MSG.MODE:
         mode = m.mode;
@@ -156,6 +155,14 @@ onmessage = async (e) => {
         break;
       case MSG.STEER:
         steer = { dx: m.dx, dy: m.dy };
+        break;
+      case MSG.SANDBOX:
+        // The same Rust emotion module as training, on the page's hand-made sequence.
+        try {
+          post(MSG.SANDBOXED, { outputs: Array.from(emotion_sequence(m.config, new Float64Array(m.inputs))) });
+        } catch (err) {
+          post(MSG.SANDBOXED, { error: String(err && err.message ? err.message : err) });
+        }
         break;
       default:
         fail(`unknown message ${m.type}`);

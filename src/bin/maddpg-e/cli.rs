@@ -274,8 +274,8 @@ fn run(cmd: Command) -> Result<i32, Error> {
                 return compare::run_local(&req, &dir, jobs, Existing::Resume);
             }
             let out = out.expect("clap requires --out here");
-            Start::parse(&experiment)?;
-            let cfg = config.resolve()?;
+            let mut cfg = config.resolve()?;
+            cfg.task.start = Start::parse(&experiment)?;
             let req = Request {
                 experiment,
                 episodes: cfg.train.episodes,

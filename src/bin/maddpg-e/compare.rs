@@ -154,6 +154,15 @@ impl Request {
     }
 }
 
+/// The preset's config with the request's experiment and episodes: what a request's config is
+/// when no `--config`, `--criterion` or `--set` changed it.
+fn request_base(r: &Request) -> Result<Config, Error> {
+    let mut c = Config::preset(&r.preset)?;
+    c.task.start = Start::parse(&r.experiment)?;
+    c.train.episodes = r.episodes;
+    Ok(c)
+}
+
 /// Runs the comparison in this process, `jobs` runs at a time, then gathers it.
 pub fn run_local(req: &Request, out: &Path, jobs: usize, existing: Existing) -> Result<i32, Error> {
     req.save(out, existing)?;
@@ -378,17 +387,27 @@ pub fn gather(out: &Path) -> Result<(), Error> {
         )));
     }
     let algos = summary::summarise(&runs);
+    // The command that made the runs, without its folder, so that a copy gathered elsewhere
+    // writes the same files.
     let command = match Request::load(out) {
         Ok(r) => format!(
-            "maddpg-e compare --experiment {} --episodes {} --seeds {} --algos {} --preset {} --out {}",
+            "maddpg-e compare --experiment {} --episodes {} --seeds {} --algos {} --preset {}{}",
             r.experiment,
             r.episodes,
-            r.seeds.iter().map(|s| s.to_string()).collect::<Vec<_>>().join(","),
+            r.seeds
+                .iter()
+                .map(|s| s.to_string())
+                .collect::<Vec<_>>()
+                .join(","),
             r.algos.join(","),
             r.preset,
-            out.display()
+            if r.config == request_base(&r)? {
+                String::new()
+            } else {
+                " --config DIR/config.json".into()
+            },
         ),
-        Err(_) => format!("maddpg-e compare --gather {}", out.display()),
+        Err(_) => "maddpg-e compare --gather DIR".into(),
     };
     run::write_atomic(out, "summary.csv", summary::summary_csv(&algos).as_bytes())?;
     run::write_atomic(out, "runs.csv", summary::runs_csv(&runs).as_bytes())?;

@@ -1,0 +1,200 @@
+// The page at first sight, in a real Chromium: reference curves before any training, compare
+// that starts with one click, links that never break the page, a phone width without
+// horizontal scroll, and the emotion sandbox against eqs. 10-14 worked out here.
+import { test, before, after } from 'node:test';
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { serve, browser, WWW } from './harness.mjs';
+
+let server;
+let chrome;
+const SHOTS = process.env.SCREENSHOTS; // a folder: write the README's screenshots there
+
+async function until(page, what, fn, ms = 60000) {
+  const t0 = Date.now();
+  while (Date.now() - t0 < ms) {
+    if (await page.evaluate(fn)) return;
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  throw new Error(`timed out waiting for ${what}`);
+}
+
+async function open(query = '', viewport = { width: 1400, height: 1000 }) {
+  const ctx = await chrome.newContext({ viewport });
+  const page = await ctx.newPage();
+  const problems = [];
+  page.on('console', (m) => m.type() === 'error' && problems.push(`console: ${m.text()}`));
+  page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
+  await page.goto(`${server.url}${query}`);
+  await until(page, 'the worker', () => !!window.__playground.schema && !!window.__playground.config);
+  return { page, problems, close: () => ctx.close() };
+}
+
+before(async () => {
+  server = await serve();
+  chrome = await browser();
+});
+
+after(async () => {
+  await chrome?.close();
+  server?.stop();
+});
+
+test('the reference curves are drawn before any training, with a sentence under each chart', async () => {
+  const { page, problems, close } = await open();
+  await until(page, 'the reference', () => !!window.__playground.reference && !!window.__playground.charts.plots.reward);
+  const info = await page.evaluate(() => {
+    const s = window.__playground;
+    return {
+      episodes: Number(document.querySelector('[data-testid=episode-count]').textContent),
+      algos: s.charts.referenceCurves('reward').map((c) => c.name).sort(),
+      xmax: s.charts.plots.reward.scales.x.max,
+      sentence: document.querySelector('.chart-ref').textContent,
+      shipped: s.reference.algorithms['maddpg-e'].episode.length,
+    };
+  });
+  assert.equal(info.episodes, 0);
+  assert.deepEqual(info.algos, ['maddpg', 'maddpg-e', 'maddpg-icm']);
+  assert.ok(info.xmax >= 3000, `x spans the reference (${info.xmax})`);
+  assert.ok(info.shipped >= 30);
+  assert.match(info.sentence, /mean ± 1 std over \d+ seeds/);
+  // Drawn: the chart's pixels change when the reference is taken away.
+  const pixels = () => page.evaluate(() => document.querySelector('[data-testid=chart-reward] canvas').toDataURL());
+  const withRef = await pixels();
+  await page.evaluate(() => { window.__playground.charts.setReference(null); window.__playground.charts.redraw(); });
+  assert.notEqual(await pixels(), withRef);
+  // The arena replays the pretrained team with the steps counted.
+  await until(page, 'the step count', () => /step \d+ of \d+/.test(document.querySelector('[data-testid=step-count]').textContent), 20000);
+  if (SHOTS) {
+    await page.evaluate(() => { window.__playground.charts.setReference(window.__playground.reference); window.__playground.charts.redraw(); });
+    await page.waitForTimeout(1500);
+    await page.screenshot({ path: path.join(SHOTS, 'first-visit-wide.png'), fullPage: false });
+  }
+  assert.deepEqual(problems, []);
+  await close();
+});
+
+test('one click on compare shows three runs training within a minute; the arena follows any', async () => {
+  const { page, problems, close } = await open('?algo=maddpg-e&exp=fixed1&preset=browser&seed=2&speed=fast');
+  await page.getByTestId('compare').click();
+  await until(page, 'three runs with rows', () => {
+    const r = window.__playground.runs;
+    return r.length === 3 && r.every((x) => x && x.n >= 1);
+  }, 60000);
+  assert.match(await page.getByTestId('compare-note').textContent(), /side by side on seed 2/);
+  await page.getByTestId('follow').selectOption('maddpg');
+  await until(page, 'the followed run counted', () => Number(document.querySelector('[data-testid=episode-count]').textContent) >= 1, 10000);
+  // Legends show the latest values when nothing is hovered.
+  await page.waitForTimeout(800);
+  const legend = await page.evaluate(() => [...document.querySelectorAll('[data-testid=chart-reward] .u-legend .u-value')].map((e) => e.textContent));
+  assert.ok(legend.slice(1).some((v) => v !== '--' && v !== ''), JSON.stringify(legend));
+  await page.getByTestId('pause').click();
+  assert.deepEqual(problems, []);
+  await close();
+});
+
+const BAD_LINKS = [
+  ['?seed=-5', ['seed = -5 is not a whole number in [0, 4294967295]; using 1']],
+  ['?k=NaN', ['k = NaN is not a number in [0, 1]; using 0.5']],
+  ['?algo=dqn&exp=moon', ['algo = dqn is not one of maddpg-e, maddpg-icm, maddpg; using maddpg-e',
+    'exp = moon is not one of fixed1, fixed2, random; using fixed1']],
+  ['?phi=2&speed=warp&delta=', ['phi = 2 is not a number in [0, 1]; using 1', 'speed = warp is not one of fast, watch; using fast',
+    'delta =  is not a number in [0, 1]; using 0.5']],
+  ['?preset=huge&lambda=-1&colour=red', ['preset = huge is not one of browser, paper; using browser',
+    'lambda = -1 is not a number in [0, 1]; using 0.1', 'colour is not a parameter of this page; ignored']],
+];
+
+test('bad links: the page works, and one notice names each dropped parameter and its range', async () => {
+  for (const [query, wants] of BAD_LINKS) {
+    const { page, problems, close } = await open(query);
+    await until(page, `the notice for ${query}`, () => !document.querySelector('[data-testid=notice]').hidden, 10000);
+    const notice = await page.getByTestId('notice').textContent();
+    for (const w of wants) assert.ok(notice.includes(w), `${query}: ${notice}`);
+    assert.doesNotMatch(notice, /line \d+ column/);
+    assert.equal(await page.getByTestId('error').textContent(), '');
+    assert.equal(await page.evaluate(() => document.querySelectorAll('#sliders input').length), 6);
+    assert.doesNotMatch(await page.evaluate(() => location.search), /NaN|huge|dqn|moon|warp|colour|seed=-5/);
+    await page.getByTestId('reset').click();
+    await page.getByTestId('train').click();
+    await until(page, `training after ${query}`, () => Number(document.querySelector('[data-testid=episode-count]').textContent) >= 2, 60000);
+    await page.getByTestId('pause').click();
+    assert.deepEqual(problems, [], query);
+    await close();
+  }
+});
+
+test('a phone-width page has no horizontal scroll', async () => {
+  const { page, problems, close } = await open('', { width: 390, height: 844 });
+  await page.waitForTimeout(1000);
+  const { scroll, client } = await page.evaluate(() => ({ scroll: document.documentElement.scrollWidth, client: document.documentElement.clientWidth }));
+  assert.ok(scroll <= client, `scrollWidth ${scroll} > clientWidth ${client}`);
+  if (SHOTS) await page.screenshot({ path: path.join(SHOTS, 'first-visit-phone.png'), fullPage: true });
+  assert.deepEqual(problems, []);
+  await close();
+});
+
+/** Eqs. 10-14 written out here, independently of the Rust module the page uses. */
+function emotionByHand(episodes, { phi, delta, omega, k, rhoMin, rhoMax }) {
+  let h = 0;
+  return episodes.map(([kJoy, kFear, rSad]) => {
+    const kSad = 3 - kJoy;
+    const change = phi * kJoy * 10 + delta * kFear * -2 + omega * kSad * (kSad ? rSad : 0); // eq. 11
+    const prev = h;
+    h = prev + change; // eq. 10
+    const e = h > prev ? 1 : 0; // eq. 12
+    let rho = Math.abs(h) < 1e-6 ? 1 : prev / h;
+    rho = Math.min(rhoMax, Math.max(rhoMin, rho));
+    return { H: h, E: e, C: e === 1 ? k * Math.exp(rho) : rho }; // eq. 14
+  });
+}
+
+test('the emotion sandbox gives eqs. 10-14 for a clicked sequence', async () => {
+  const { page, problems, close } = await open();
+  const clicks = ['sb-failure', 'sb-collision', 'sb-success', 'sb-success', 'sb-failure', 'sb-success'];
+  for (const c of clicks) await page.getByTestId(c).click();
+  await until(page, 'six sandbox rows', () => document.querySelectorAll('[data-testid=sb-row]').length === 6, 10000);
+  const read = () => page.evaluate(() => [...document.querySelectorAll('[data-testid=sb-row]')].map((r) => ({
+    H: Number(r.querySelector('[data-col=H]').textContent),
+    E: Number(r.querySelector('[data-col=E]').textContent),
+    C: Number(r.querySelector('[data-col=C]').textContent),
+  })));
+  const eps = { 'sb-success': [1, 0, -0.05], 'sb-failure': [0, 0, -0.05], 'sb-collision': [0, 1, -0.05] };
+  const want = emotionByHand(clicks.map((c) => eps[c]), { phi: 1, delta: 0.5, omega: 0.5, k: 0.5, rhoMin: -1, rhoMax: 2 });
+  const got = await read();
+  got.forEach((g, m) => {
+    assert.ok(Math.abs(g.H - want[m].H) < 1e-3, `H_${m + 1}: ${g.H} vs ${want[m].H}`);
+    assert.equal(g.E, want[m].E, `E_${m + 1}`);
+    assert.ok(Math.abs(g.C - want[m].C) < 1e-3, `C_${m + 1}: ${g.C} vs ${want[m].C}`);
+  });
+  // The success that lifts H across zero gives rho < 0, so C falls below k.
+  assert.ok(want[1].H < 0 && want[2].H > 0 && got[2].C < 0.5);
+  // From far below zero (two episodes of three collisions) it reaches the floor k e^-1.
+  await page.getByTestId('sb-clear').click();
+  await page.getByTestId('sb-kjoy').fill('0');
+  await page.getByTestId('sb-kfear').fill('3');
+  await page.getByTestId('sb-add').click();
+  await page.getByTestId('sb-add').click();
+  await page.getByTestId('sb-success').click();
+  await until(page, 'three sandbox rows', () => document.querySelectorAll('[data-testid=sb-row]').length === 3, 10000);
+  const deep = await read();
+  assert.ok(deep[1].H < -6 && deep[2].H > 0, JSON.stringify(deep));
+  assert.ok(Math.abs(deep[2].C - 0.5 * Math.exp(-1)) < 1e-3, `floor: ${deep[2].C}`);
+  await page.getByTestId('sb-clear').click();
+  for (const c of clicks) await page.getByTestId(c).click();
+  await until(page, 'six sandbox rows again', () => document.querySelectorAll('[data-testid=sb-row]').length === 6, 10000);
+  // Without the clamp the same sequence gives the unclamped rho.
+  await page.getByTestId('sb-clamp').uncheck();
+  const free = emotionByHand(clicks.map((c) => eps[c]), { phi: 1, delta: 0.5, omega: 0.5, k: 0.5, rhoMin: -100, rhoMax: 100 });
+  await page.waitForTimeout(500);
+  const got2 = await read();
+  got2.forEach((g, m) => assert.ok(Math.abs(g.C - free[m].C) < 1e-3, `free C_${m + 1}: ${g.C} vs ${free[m].C}`));
+  assert.deepEqual(problems, []);
+  await close();
+});
+
+test('the shipped reference is the one gather wrote into results/', () => {
+  const shipped = fs.readFileSync(path.join(WWW, 'public/reference/fixed1.json'), 'utf8');
+  const made = fs.readFileSync(path.join(WWW, '../results/browser-fixed1/reference.json'), 'utf8');
+  assert.equal(shipped, made);
+});

@@ -1,0 +1,114 @@
+//! `results/` is internally consistent: gathering a copy of each committed comparison again
+//! writes the same `summary.csv`, `runs.csv` and `reference.json` from its runs' `curve.csv`
+//! files; every run's config is the one its folder and the comparison name; and the page ships
+//! the reference that gather wrote, not one written by hand.
+#![cfg(not(target_arch = "wasm32"))]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+const BIN: &str = env!("CARGO_BIN_EXE_maddpg-e");
+
+fn root() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).to_path_buf()
+}
+
+fn comparisons() -> Vec<PathBuf> {
+    let mut out: Vec<PathBuf> = std::fs::read_dir(root().join("results"))
+        .map(|d| d.filter_map(|e| e.ok()).map(|e| e.path()).collect())
+        .unwrap_or_default();
+    out.retain(|p| p.join("compare.json").exists());
+    out.sort();
+    out
+}
+
+fn copy_tree(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let t = to.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            copy_tree(&e.path(), &t);
+        } else {
+            std::fs::copy(e.path(), t).unwrap();
+        }
+    }
+}
+
+#[test]
+fn every_comparison_in_results_regathers_to_the_same_files() {
+    let all = comparisons();
+    assert!(!all.is_empty(), "results/ holds no comparison");
+    for dir in all {
+        let req: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(dir.join("compare.json")).unwrap()).unwrap();
+        let copy = std::env::temp_dir().join(format!(
+            "maddpg-e-results-{}-{}",
+            std::process::id(),
+            dir.file_name().unwrap().to_string_lossy()
+        ));
+        let _ = std::fs::remove_dir_all(&copy);
+        copy_tree(&dir, &copy);
+        for f in ["summary.csv", "runs.csv", "reference.json", "summary.md"] {
+            std::fs::remove_file(copy.join(f)).unwrap();
+        }
+        let out = Command::new(BIN)
+            .args(["compare", "--gather"])
+            .arg(&copy)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        for f in ["summary.csv", "runs.csv", "reference.json", "summary.md"] {
+            assert_eq!(
+                std::fs::read(copy.join(f)).unwrap(),
+                std::fs::read(dir.join(f)).unwrap(),
+                "{} in {}",
+                f,
+                dir.display()
+            );
+        }
+        // Every run the request names is there, finished, with its own config.
+        for algo in req["algos"].as_array().unwrap() {
+            for seed in req["seeds"].as_array().unwrap() {
+                let run = dir.join(algo.as_str().unwrap()).join(format!("seed{seed}"));
+                let cfg: serde_json::Value =
+                    serde_json::from_slice(&std::fs::read(run.join("config.json")).unwrap())
+                        .unwrap();
+                assert_eq!(&cfg["train"]["algorithm"], algo, "{}", run.display());
+                assert_eq!(&cfg["train"]["seed"], seed, "{}", run.display());
+                assert_eq!(cfg["task"]["start"], req["experiment"], "{}", run.display());
+                assert_eq!(
+                    cfg["train"]["episodes"],
+                    req["episodes"],
+                    "{}",
+                    run.display()
+                );
+                let mut base = req["config"].clone();
+                base["train"]["algorithm"] = cfg["train"]["algorithm"].clone();
+                base["train"]["seed"] = cfg["train"]["seed"].clone();
+                assert_eq!(
+                    cfg,
+                    base,
+                    "{}: the run's config is the comparison's",
+                    run.display()
+                );
+                assert!(run.join("summary.json").exists() && run.join("curve.csv").exists());
+            }
+        }
+        let _ = std::fs::remove_dir_all(&copy);
+    }
+}
+
+#[test]
+fn the_page_ships_the_reference_gather_wrote() {
+    let shipped = std::fs::read(root().join("www/public/reference/fixed1.json")).unwrap();
+    let made = std::fs::read(root().join("results/browser-fixed1/reference.json")).unwrap();
+    assert_eq!(
+        shipped, made,
+        "run `make reference` after regathering results/browser-fixed1"
+    );
+}

@@ -1,0 +1,64 @@
+// Controls built from what the worker reports: the emotion and reward sliders, the presets
+// table, and the downloads (model bytes, the metrics as CSV with the SPEC's columns).
+import { SLIDERS } from './url.js';
+
+const getPath = (obj, path) => path.reduce((o, k) => (o == null ? o : o[k]), obj);
+
+/** One slider per SLIDERS entry at `cfg`'s value; `onChange(path, value)` after each change. */
+export function buildSliders(box, cfg, onChange) {
+  box.innerHTML = '';
+  for (const [key, path, label, min, max, step] of SLIDERS) {
+    const value = getPath(cfg, path);
+    const id = `slider-${key}`;
+    const wrap = document.createElement('label');
+    wrap.innerHTML = `<span>${label}: <output id="${id}-out">${value}</output></span>
+      <input id="${id}" data-testid="${id}" type="range" min="${min}" max="${max}" step="${step}" value="${value}">`;
+    box.appendChild(wrap);
+    const input = wrap.querySelector('input');
+    const out = wrap.querySelector('output');
+    input.addEventListener('input', () => (out.textContent = input.value));
+    input.addEventListener('change', () => onChange(path, Number(input.value)));
+  }
+}
+
+/** Both presets' values side by side. */
+export function renderPresets(table, presets) {
+  const rows = [
+    ['episodes', (c) => c.train.episodes], ['batch size', (c) => c.train.batch_size],
+    ['replay capacity', (c) => c.train.replay_capacity], ['update every (steps)', (c) => c.train.update_every],
+    ['learning starts', (c) => c.train.learning_starts], ['actor lr', (c) => c.train.actor_lr],
+    ['critic lr', (c) => c.train.critic_lr], ['γ', (c) => c.train.gamma], ['τ', (c) => c.train.tau],
+    ['T (steps)', (c) => c.task.episode_len], ['search criterion', (c) => c.task.criterion],
+  ];
+  table.innerHTML = `<tr><th></th><th>browser</th><th>paper</th></tr>${rows
+    .map(([k, f]) => `<tr><td>${k}</td><td>${f(presets.browser)}</td><td>${f(presets.paper)}</td></tr>`)
+    .join('')}`;
+}
+
+export function download(blob, name) {
+  const a = document.createElement('a');
+  a.href = URL.createObjectURL(blob);
+  a.download = name;
+  document.body.appendChild(a);
+  a.click();
+  setTimeout(() => {
+    URL.revokeObjectURL(a.href);
+    a.remove();
+  }, 1000);
+}
+
+/** Every run's rows as CSV, with `metrics.columns` (names for algorithm and experiment). */
+export function csvText(metrics, runs) {
+  const lines = [metrics.columns.join(',')];
+  for (const run of runs) {
+    for (let i = 0; i < run.n; i++) {
+      lines.push(metrics.columns.map((c) => {
+        const v = run.data[c][i];
+        if (c === 'algorithm') return metrics.algorithm_codes[v];
+        if (c === 'experiment') return metrics.experiment_codes[v];
+        return Number.isFinite(v) ? String(v) : 'NaN';
+      }).join(','));
+    }
+  }
+  return `${lines.join('\n')}\n`;
+}

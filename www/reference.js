@@ -1,0 +1,22 @@
+// The shipped reference curves: a comparison's means per 100 episodes with their spread over
+// seeds (`maddpg-e compare --gather` writes reference.json; `make reference` copies it here),
+// so that the charts show what MADDPG, MADDPG-ICM and MADDPG-E give before anything is trained.
+
+/** The reference for `experiment`, or null when none ships with the page. */
+export async function loadReference(experiment) {
+  try {
+    const res = await fetch(`./reference/${experiment}.json`);
+    if (!res.ok) return null;
+    return await res.json();
+  } catch {
+    return null;
+  }
+}
+
+/** One sentence on where the reference comes from. */
+export function describe(ref) {
+  if (!ref) return 'No reference run ships for this experiment yet: the charts show your run only.';
+  const a = Object.values(ref.algorithms)[0];
+  return `Lighter, dashed: the reference, mean ± 1 std over ${a.seeds} seeds per algorithm `
+    + `(${ref.source}), per block of ${ref.block} episodes.`;
+}

@@ -42,25 +42,38 @@ pub fn save(cfg: &Config, vars: &[(String, Var)]) -> Result<Vec<u8>> {
         .map_err(|e| Error::Checkpoint(format!("cannot serialise: {e}")))
 }
 
-/// The config stored in a checkpoint, after checking the format and the sizes.
-pub fn read_config(bytes: &[u8]) -> Result<Config> {
+/// The metadata of a safetensors file whose `format` tag is `format`; `what` names the kind
+/// of file in the error (`checkpoint`, `snapshot`).
+pub(crate) fn read_metadata(
+    bytes: &[u8],
+    format: &str,
+    what: &str,
+) -> Result<HashMap<String, String>> {
     let (_, header) = SafeTensors::read_metadata(bytes)
         .map_err(|e| Error::Checkpoint(format!("not a safetensors file ({e})")))?;
     let m = header
         .metadata()
-        .as_ref()
-        .ok_or_else(|| Error::Checkpoint("no metadata: not a maddpg-e checkpoint".into()))?;
+        .clone()
+        .ok_or_else(|| Error::Checkpoint(format!("no metadata: not a maddpg-e {what}")))?;
+    let tag = m.get("format").ok_or_else(|| {
+        Error::Checkpoint(format!("metadata lacks `format`: not a maddpg-e {what}"))
+    })?;
+    if tag != format {
+        return Err(Error::Checkpoint(format!(
+            "format is {tag}, expected {format}"
+        )));
+    }
+    Ok(m)
+}
+
+/// The config stored in a checkpoint, after checking the format and the sizes.
+pub fn read_config(bytes: &[u8]) -> Result<Config> {
+    let m = read_metadata(bytes, FORMAT, "checkpoint")?;
     let get = |k: &str| {
         m.get(k).ok_or_else(|| {
             Error::Checkpoint(format!("metadata lacks `{k}`: not a maddpg-e checkpoint"))
         })
     };
-    if get("format")? != FORMAT {
-        return Err(Error::Checkpoint(format!(
-            "format is {}, expected {FORMAT}",
-            get("format")?
-        )));
-    }
     for (k, want) in [
         ("obs_dim", OBS_DIM),
         ("act_dim", ACT_DIM),

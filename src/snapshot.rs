@@ -185,23 +185,12 @@ pub fn write_file(p: &Parts, path: &std::path::Path) -> Result<()> {
 /// Reads a snapshot, checking its format; the tensors are checked against a model when they
 /// are copied into it.
 pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot> {
-    let (_, header) = SafeTensors::read_metadata(bytes)
-        .map_err(|e| Error::Checkpoint(format!("not a safetensors file ({e})")))?;
-    let m = header
-        .metadata()
-        .as_ref()
-        .ok_or_else(|| Error::Checkpoint("no metadata: not a maddpg-e snapshot".into()))?;
+    let m = crate::checkpoint::read_metadata(bytes, FORMAT, "snapshot")?;
     let get = |k: &str| {
         m.get(k).ok_or_else(|| {
             Error::Checkpoint(format!("metadata lacks `{k}`: not a maddpg-e snapshot"))
         })
     };
-    if get("format")? != FORMAT {
-        return Err(Error::Checkpoint(format!(
-            "format is {}, expected {FORMAT}",
-            get("format")?
-        )));
-    }
     let cfg = Config::from_json(get("config")?)
         .map_err(|e| Error::Checkpoint(format!("its config is invalid: {e}")))?;
     let state: State = serde_json::from_str(get("state")?)

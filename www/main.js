@@ -303,7 +303,10 @@ async function showReference() {
   charts.redraw();
   markFirstChart();
   const sentence = describe(state.reference);
-  document.querySelectorAll('.chart-ref').forEach((el) => (el.textContent = sentence));
+  document.querySelectorAll('.chart-ref').forEach((el) => {
+    el.textContent = sentence;
+    el.title = state.reference ? state.reference.source : '';
+  });
 }
 
 /** The sandbox's numbers come from the followed worker, with the current emotion weights. */

@@ -13,10 +13,10 @@ export async function loadReference(experiment) {
   }
 }
 
-/** One sentence on where the reference comes from. */
+/** One sentence on what the reference is; the command that made it goes in a tooltip. */
 export function describe(ref) {
   if (!ref) return 'No reference run ships for this experiment yet: the charts show your run only.';
   const a = Object.values(ref.algorithms)[0];
-  return `Lighter, dashed: the reference, mean ± 1 std over ${a.seeds} seeds per algorithm `
-    + `(${ref.source}), per block of ${ref.block} episodes.`;
+  return `Lighter, dashed: reference runs (MADDPG-E green, MADDPG-ICM red, MADDPG blue), `
+    + `mean ± 1 std over ${a.seeds} seeds per algorithm, per ${ref.block} episodes.`;
 }

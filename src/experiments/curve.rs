@@ -140,14 +140,7 @@ impl Curve {
             let mut means = [0.0; NCOL];
             means[0] = (first + last) as f64 / 2.0;
             for k in 1..NCOL {
-                let s = cells[k + 2];
-                means[k] = match METRIC_COLUMNS[k] {
-                    "algorithm" => code(&ALGORITHM_CODES, s).ok_or_else(|| bad(s))?,
-                    "experiment" => code(&EXPERIMENT_CODES, s).ok_or_else(|| bad(s))?,
-                    _ => s
-                        .parse()
-                        .map_err(|_| bad(&format!("{s} is not a number")))?,
-                };
+                means[k] = metric_cell(k, cells[k + 2]).map_err(|w| bad(&w))?;
             }
             blocks.push(Block {
                 first_episode: first,
@@ -162,6 +155,19 @@ impl Curve {
 
 fn code(names: &[&str], s: &str) -> Option<f64> {
     names.iter().position(|n| *n == s).map(|k| k as f64)
+}
+
+/// Column `k`'s cell as a number: `algorithm` and `experiment` by their codes; the error says
+/// what the cell is not.
+fn metric_cell(k: usize, s: &str) -> std::result::Result<f64, String> {
+    let named = |codes: &[&str]| {
+        code(codes, s).ok_or_else(|| format!("{s} is not one of {}", codes.join(", ")))
+    };
+    match METRIC_COLUMNS[k] {
+        "algorithm" => named(&ALGORITHM_CODES),
+        "experiment" => named(&EXPERIMENT_CODES),
+        _ => s.parse().map_err(|_| format!("{s} is not a number")),
+    }
 }
 
 /// Reads `episodes.csv` text into numeric rows (as [`crate::metrics::MetricRow::numeric`]).
@@ -181,13 +187,7 @@ pub fn parse_episodes(text: &str) -> Result<Vec<[f64; NCOL]>> {
         }
         let mut r = [0.0; NCOL];
         for (k, s) in cells.iter().enumerate() {
-            r[k] = match METRIC_COLUMNS[k] {
-                "algorithm" => code(&ALGORITHM_CODES, s).ok_or_else(|| bad(s))?,
-                "experiment" => code(&EXPERIMENT_CODES, s).ok_or_else(|| bad(s))?,
-                _ => s
-                    .parse()
-                    .map_err(|_| bad(&format!("{s} is not a number")))?,
-            };
+            r[k] = metric_cell(k, s).map_err(|w| bad(&w))?;
         }
         rows.push(r);
     }

@@ -432,9 +432,19 @@ impl Scenario {
     /// The action that moves the target along `dir` at `frac` of its top speed (also how the
     /// page turns arrow keys into the target's action).
     pub fn steer(&self, dir: DVec2, frac: f64) -> [f64; 2] {
+        self.steer_mover(TARGET, dir, frac)
+    }
+
+    /// The action that moves mover `i` (a chaser, or the target) along `dir` at `frac` of its
+    /// top speed: the scripted teams steer chasers with it.
+    pub fn steer_mover(&self, i: usize, dir: DVec2, frac: f64) -> [f64; 2] {
         let w = &self.world;
-        let spec = w.cfg.target;
-        let me = w.movers[TARGET];
+        let spec = if i == TARGET {
+            w.cfg.target
+        } else {
+            w.cfg.chaser
+        };
+        let me = w.movers[i];
         match w.cfg.dynamics {
             Dynamics::Paper => {
                 let want = if dir == DVec2::ZERO {

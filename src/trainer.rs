@@ -62,16 +62,7 @@ struct EpisodeSums {
     sigma: f64,
 }
 
-/// A greedy evaluation: success rate, mean search time, and optionally the first episode's frames.
-#[derive(Clone, Debug, Default)]
-pub struct Evaluation {
-    pub episodes: usize,
-    pub successes: usize,
-    /// Mean over episodes of steps-to-success times dt (T dt when not found).
-    pub mean_search_time: f64,
-    /// Flat frames (see `frame.rs`) of the first episode, start included, if asked for.
-    pub frames: Vec<f32>,
-}
+pub use crate::evaluate::Evaluation;
 
 /// Everything a training run owns.
 pub struct Trainer {
@@ -416,42 +407,12 @@ impl Trainer {
     /// Greedy episodes (no noise) on a copy of the task, drawing starts and the target's noise
     /// from `Rng::new(seed)`; training state is not touched.
     pub fn evaluate(&self, episodes: usize, seed: u64, with_frames: bool) -> Result<Evaluation> {
-        let mut rng = Rng::new(seed);
-        let mut sc = Scenario::new(&self.cfg);
-        let mut obs = vec![0.0; N * OBS_DIM];
-        let mut ev = Evaluation {
-            episodes,
-            ..Evaluation::default()
-        };
-        let mut time_sum = 0.0;
-        for k in 0..episodes {
-            sc.reset(&mut rng);
-            let record = with_frames && k == 0;
-            if record {
-                push_frame(&sc, k + 1, None, &mut ev.frames);
-            }
-            loop {
-                observe(&sc, &mut obs);
-                let act = self.agents.act(&obs)?;
-                let actions = std::array::from_fn(|i| [act[2 * i] as f64, act[2 * i + 1] as f64]);
-                let out = sc.step(&actions, None, &mut rng);
-                if record {
-                    push_frame(&sc, k + 1, Some(&out), &mut ev.frames);
-                }
-                if out.terminated || out.truncated {
-                    break;
-                }
-            }
-            let found = sc.tally.success_step;
-            ev.successes += found.is_some() as usize;
-            time_sum += found.unwrap_or(self.cfg.task.episode_len) as f64 * self.cfg.world.dt;
-        }
-        ev.mean_search_time = if episodes > 0 {
-            time_sum / episodes as f64
-        } else {
-            0.0
-        };
-        Ok(ev)
+        crate::evaluate::evaluate(&self.cfg, episodes, seed, with_frames, |_, obs| {
+            let act = self.agents.act(obs)?;
+            Ok(std::array::from_fn(|i| {
+                [act[2 * i] as f64, act[2 * i + 1] as f64]
+            }))
+        })
     }
 
     /// The running training episode's current state as one frame (the page's watch mode).

@@ -485,3 +485,37 @@ fn convergence_episode_on_constructed_series() {
     );
     assert_eq!(convergence_episode(&[]), None);
 }
+
+#[test]
+fn eval_plays_a_scripted_team_and_refuses_bad_policies_in_one_line() {
+    let out = ok(cmd(&[
+        "eval",
+        "--policy",
+        "encircle",
+        "--experiment",
+        "random",
+        "--episodes",
+        "5",
+        "--criterion",
+        "touch",
+    ])
+    .output()
+    .unwrap());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["policy"], "encircle");
+    assert_eq!(v["criterion"], "touch");
+    assert!((0.0..=1.0).contains(&v["success_rate"].as_f64().unwrap()));
+    for (args, want) in [
+        (
+            vec!["eval", "--policy", "rush"],
+            "--policy = rush is not one of greedy, encircle",
+        ),
+        (vec!["eval", "--experiment", "fixed1"], "--model"),
+    ] {
+        let r = cmd(&args).output().unwrap();
+        assert!(!r.status.success());
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+}

@@ -88,10 +88,20 @@ enum Command {
         #[command(flatten)]
         config: ConfigArgs,
     },
-    /// Greedy evaluation of a saved model: success rate and mean search time.
+    /// Greedy evaluation of a saved model, or of a scripted team: success rate, mean search
+    /// time, and how many catches had two chasers within 0.3 of the target.
     Eval {
+        #[arg(long, required_unless_present = "policy", conflicts_with = "policy")]
+        model: Option<PathBuf>,
+        /// A scripted team instead of a model: greedy (straight at the target) or encircle.
         #[arg(long)]
-        model: PathBuf,
+        policy: Option<String>,
+        /// With --policy: the preset whose task is played (paper or browser).
+        #[arg(long, default_value = "paper", requires = "policy")]
+        preset: String,
+        /// With --policy: one config field, as key.path=value; may be repeated.
+        #[arg(long = "set", value_name = "KEY=VALUE", requires = "policy")]
+        sets: Vec<String>,
         #[arg(long, default_value = "fixed1")]
         experiment: String,
         #[arg(long, default_value_t = 100)]
@@ -184,12 +194,21 @@ pub fn main() -> i32 {
                 return 0;
             }
             // clap's first line is the error itself; the usage block follows on later lines.
+            // A first line that ends in a colon names what it means on the next one
+            // ("the following required arguments were not provided:" / "  --model <MODEL>").
             let text = e.to_string();
-            let first = text.lines().next().unwrap_or("bad arguments");
-            eprintln!(
-                "maddpg-e: {} (see --help)",
-                first.trim_start_matches("error: ")
-            );
+            let mut lines = text.lines().filter(|l| !l.trim().is_empty());
+            let mut first = lines
+                .next()
+                .unwrap_or("bad arguments")
+                .trim_start_matches("error: ")
+                .to_string();
+            if first.ends_with(':') {
+                if let Some(next) = lines.next() {
+                    first = format!("{first} {}", next.trim());
+                }
+            }
+            eprintln!("maddpg-e: {first} (see --help)");
             return 2;
         }
     };
@@ -299,32 +318,62 @@ fn run(cmd: Command) -> Result<i32, Error> {
         }
         Command::Eval {
             model,
+            policy,
+            preset,
+            sets,
             experiment,
             episodes,
             seed,
             criterion,
         } => {
-            let bytes = std::fs::read(&model).map_err(|e| {
-                Error::Input(format!("cannot read --model {}: {e}", model.display()))
-            })?;
-            let mut cfg = maddpg_e::checkpoint::read_config(&bytes)?;
-            cfg.task.start = Start::parse(&experiment)?;
-            if let Some(c) = criterion {
-                cfg.task.criterion = parse_criterion(&c)?;
-            }
-            let mut tr = Trainer::new(cfg)?;
-            tr.load_checkpoint(&bytes)?;
-            let ev = tr.evaluate(episodes, seed, false)?;
+            let (ev, cfg, what) = match (model, policy) {
+                (Some(model), _) => {
+                    let bytes = std::fs::read(&model).map_err(|e| {
+                        Error::Input(format!("cannot read --model {}: {e}", model.display()))
+                    })?;
+                    let mut cfg = maddpg_e::checkpoint::read_config(&bytes)?;
+                    cfg.task.start = Start::parse(&experiment)?;
+                    if let Some(c) = criterion {
+                        cfg.task.criterion = parse_criterion(&c)?;
+                    }
+                    let mut tr = Trainer::new(cfg)?;
+                    tr.load_checkpoint(&bytes)?;
+                    let ev = tr.evaluate(episodes, seed, false)?;
+                    (ev, tr.cfg, ("model", model.display().to_string()))
+                }
+                (None, Some(name)) => {
+                    let policy = maddpg_e::scripted::Policy::parse(&name)?;
+                    let mut cfg = Config::preset(&preset)?;
+                    cfg.task.start = Start::parse(&experiment)?;
+                    if let Some(c) = criterion {
+                        cfg.task.criterion = parse_criterion(&c)?;
+                    }
+                    for s in &sets {
+                        cfg = cfg.set(s)?;
+                    }
+                    cfg.validate()?;
+                    let ev = maddpg_e::evaluate::evaluate(&cfg, episodes, seed, false, |sc, _| {
+                        Ok(policy.actions(sc))
+                    })?;
+                    (ev, cfg, ("policy", name))
+                }
+                (None, None) => unreachable!("clap requires --model or --policy"),
+            };
             println!(
                 "{}",
                 serde_json::json!({
-                    "model": model.display().to_string(),
+                    what.0: what.1,
                     "experiment": experiment,
-                    "criterion": format!("{:?}", tr.cfg.task.criterion).to_lowercase(),
+                    "criterion": format!("{:?}", cfg.task.criterion).to_lowercase(),
                     "episodes": episodes,
                     "seed": seed,
-                    "success_rate": ev.successes as f64 / episodes.max(1) as f64,
+                    "success_rate": ev.success_rate(),
                     "mean_search_time": ev.mean_search_time,
+                    "team_catch_share": if ev.successes > 0 {
+                        ev.team_catches as f64 / ev.successes as f64
+                    } else {
+                        f64::NAN
+                    },
                 })
             );
             Ok(0)

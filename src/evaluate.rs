@@ -1,0 +1,101 @@
+//! Greedy evaluation: episodes on a copy of the task with a given way to act (the learners'
+//! actors, or a scripted team), no noise, starts and the target's noise from `Rng::new(seed)`.
+//!
+//! Besides success and search time it counts how the catches were made: in how many successful
+//! episodes at least two chasers stood within [`TEAM_RADIUS`] of the target at the catch (a
+//! team's catch rather than one chaser's rush).
+//!
+//! ```
+//! use maddpg_e::config::Config;
+//! use maddpg_e::evaluate::evaluate;
+//! // A team that stands still never finds an evading target.
+//! let ev = evaluate(&Config::default(), 3, 1, false, |_, _| Ok([[0.0, -1.0]; 3])).unwrap();
+//! assert_eq!((ev.episodes, ev.successes), (3, 0));
+//! assert_eq!(ev.mean_search_time, 5.0);
+//! ```
+
+use crate::config::Config;
+use crate::error::Result;
+use crate::frame::push_frame;
+use crate::obs::{observe, OBS_DIM};
+use crate::rng::Rng;
+use crate::scenario::Scenario;
+use crate::world::{N_CHASERS, TARGET};
+
+/// The distance to the target within which a chaser counts as taking part in a catch.
+pub const TEAM_RADIUS: f64 = 0.3;
+
+/// A greedy evaluation's results.
+#[derive(Clone, Debug, Default)]
+pub struct Evaluation {
+    pub episodes: usize,
+    pub successes: usize,
+    /// Mean over episodes of steps-to-success times dt (T dt when not found).
+    pub mean_search_time: f64,
+    /// Successful episodes with at least two chasers within [`TEAM_RADIUS`] of the target at
+    /// the catch.
+    pub team_catches: usize,
+    /// Flat frames (see `frame.rs`) of the first episode, start included, if asked for.
+    pub frames: Vec<f32>,
+}
+
+impl Evaluation {
+    /// The share of episodes in which the target was found.
+    pub fn success_rate(&self) -> f64 {
+        self.successes as f64 / self.episodes.max(1) as f64
+    }
+}
+
+/// Runs `episodes` episodes of `cfg`'s task, each step's chaser actions from
+/// `act(scenario, observations)`; records the first episode's frames if `with_frames`.
+pub fn evaluate(
+    cfg: &Config,
+    episodes: usize,
+    seed: u64,
+    with_frames: bool,
+    mut act: impl FnMut(&Scenario, &[f32]) -> Result<[[f64; 2]; N_CHASERS]>,
+) -> Result<Evaluation> {
+    let mut rng = Rng::new(seed);
+    let mut sc = Scenario::new(cfg);
+    let mut obs = vec![0.0; N_CHASERS * OBS_DIM];
+    let mut ev = Evaluation {
+        episodes,
+        ..Evaluation::default()
+    };
+    let mut time_sum = 0.0;
+    for k in 0..episodes {
+        sc.reset(&mut rng);
+        let record = with_frames && k == 0;
+        if record {
+            push_frame(&sc, k + 1, None, &mut ev.frames);
+        }
+        loop {
+            observe(&sc, &mut obs);
+            let actions = act(&sc, &obs)?;
+            let out = sc.step(&actions, None, &mut rng);
+            if record {
+                push_frame(&sc, k + 1, Some(&out), &mut ev.frames);
+            }
+            if out.terminated {
+                let t = sc.world.movers[TARGET].pos;
+                let near = sc.world.movers[..N_CHASERS]
+                    .iter()
+                    .filter(|m| m.pos.distance(t) <= TEAM_RADIUS)
+                    .count();
+                ev.team_catches += (near >= 2) as usize;
+            }
+            if out.terminated || out.truncated {
+                break;
+            }
+        }
+        let found = sc.tally.success_step;
+        ev.successes += found.is_some() as usize;
+        time_sum += found.unwrap_or(cfg.task.episode_len) as f64 * cfg.world.dt;
+    }
+    ev.mean_search_time = if episodes > 0 {
+        time_sum / episodes as f64
+    } else {
+        0.0
+    };
+    Ok(ev)
+}

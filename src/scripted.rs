@@ -1,0 +1,162 @@
+//! Scripted reference teams, so that the task can be judged without learning:
+//!
+//! - `greedy`: every chaser heads straight for the target at full speed;
+//! - `encircle`: the paper's "encircling strategy". The chasers take stations 120 degrees apart
+//!   on a ring around the target, one on the side it would escape to (away from the chasers'
+//!   centroid), each station assigned to the chaser that makes the total way shortest. Once the
+//!   ring is formed, the chaser nearest the target goes in, aiming where the target will be and
+//!   slowing to land on it, while the other two hold a tighter ring, so that the catcher
+//!   overlaps no teammate (eq. 15 forbids it). Walls bound the
+//!   stations (a station beyond a wall is pulled inside: the wall closes that side), and
+//!   chasers steer around obstacles.
+//!
+//! ```
+//! use maddpg_e::config::Config;
+//! use maddpg_e::evaluate::evaluate;
+//! use maddpg_e::scripted::Policy;
+//! let mut cfg = Config::default();
+//! cfg.task.target = maddpg_e::config::TargetBehaviour::Static;
+//! // Against a target at rest, the greedy team finds it in every episode.
+//! let ev = evaluate(&cfg, 2, 1, false, |sc, _| Ok(Policy::Greedy.actions(sc))).unwrap();
+//! assert_eq!(ev.successes, 2);
+//! ```
+
+use glam::DVec2;
+
+use crate::error::{Error, Result};
+use crate::scenario::Scenario;
+use crate::world::{N_CHASERS, TARGET};
+
+/// The ring's radius while the chasers take their stations.
+const RING: f64 = 0.3;
+/// The ring the two holding chasers keep while the third goes in: a chaser disc (0.075) apart
+/// from the catcher's, with room to spare.
+const HOLD: f64 = 0.22;
+/// A chaser this close to its station counts as in place.
+const IN_PLACE: f64 = 0.12;
+/// Stations stay this far inside the walls.
+const WALL_MARGIN: f64 = 0.1;
+/// Chasers steer around obstacles closer than this gap.
+const OBSTACLE_GAP: f64 = 0.12;
+
+/// A scripted team.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Policy {
+    Greedy,
+    Encircle,
+}
+
+impl Policy {
+    /// Parses `greedy` or `encircle`.
+    pub fn parse(name: &str) -> Result<Policy> {
+        match name {
+            "greedy" => Ok(Policy::Greedy),
+            "encircle" => Ok(Policy::Encircle),
+            other => Err(Error::Input(format!(
+                "--policy = {other} is not one of greedy, encircle"
+            ))),
+        }
+    }
+
+    /// Where each chaser heads now, and which one (if any) is closing in on the target.
+    pub fn goals(self, sc: &Scenario) -> ([DVec2; N_CHASERS], Option<usize>) {
+        match self {
+            Policy::Greedy => ([sc.world.movers[TARGET].pos; N_CHASERS], None),
+            Policy::Encircle => encircle_goals(sc),
+        }
+    }
+
+    /// Every chaser's action for the scenario's current state.
+    pub fn actions(self, sc: &Scenario) -> [[f64; 2]; N_CHASERS] {
+        let (goals, catcher) = self.goals(sc);
+        std::array::from_fn(|i| {
+            let p = sc.world.movers[i].pos;
+            if catcher == Some(i) {
+                return arrive(sc, i);
+            }
+            let dir = (goals[i] - p).normalize_or_zero() + avoid_obstacles(sc, p);
+            sc.steer_mover(i, dir, 1.0)
+        })
+    }
+}
+
+/// The catcher's action: towards where the target will be after this step, at the speed that
+/// lands on it. Eq. 15's window (centres within R_i - R_t = 0.025) is a quarter of a chaser's
+/// step at full speed (0.1), so a chaser that runs through at full speed jumps over it.
+fn arrive(sc: &Scenario, i: usize) -> [f64; 2] {
+    let w = &sc.world;
+    let t = w.movers[TARGET];
+    let dt = w.cfg.dt;
+    let ahead = t.pos + DVec2::from_angle(t.heading) * t.speed * dt;
+    let gap = ahead - w.movers[i].pos;
+    let frac = (gap.length() / (w.cfg.chaser.max_speed * dt)).min(1.0);
+    sc.steer_mover(i, gap, frac)
+}
+
+/// Where each chaser heads under `encircle`, and the catcher once the ring is formed.
+fn encircle_goals(sc: &Scenario) -> ([DVec2; N_CHASERS], Option<usize>) {
+    let w = &sc.world;
+    let t = w.movers[TARGET].pos;
+    let c: [DVec2; N_CHASERS] = std::array::from_fn(|i| w.movers[i].pos);
+    let centroid = c.iter().copied().sum::<DVec2>() / N_CHASERS as f64;
+    let escape = (t - centroid).try_normalize().unwrap_or(DVec2::X);
+    let lim = w.cfg.arena_half - WALL_MARGIN;
+    let stations = |radius: f64| -> [DVec2; N_CHASERS] {
+        std::array::from_fn(|k| {
+            let a = k as f64 * std::f64::consts::TAU / N_CHASERS as f64;
+            let s = t + DVec2::from_angle(a).rotate(escape) * radius;
+            s.clamp(DVec2::splat(-lim), DVec2::splat(lim))
+        })
+    };
+    let ring = stations(RING);
+    let order = best_assignment(&c, &ring);
+    let formed = (0..N_CHASERS).all(|i| c[i].distance(ring[order[i]]) <= IN_PLACE)
+        || c.iter().all(|p| p.distance(t) <= RING + IN_PLACE);
+    if !formed {
+        return (std::array::from_fn(|i| ring[order[i]]), None);
+    }
+    // Closing: the nearest chaser goes for the target, the others hold the tighter ring.
+    let hold = stations(HOLD);
+    let catcher = (0..N_CHASERS)
+        .min_by(|&a, &b| c[a].distance(t).total_cmp(&c[b].distance(t)))
+        .expect("there are chasers");
+    (
+        std::array::from_fn(|i| if i == catcher { t } else { hold[order[i]] }),
+        Some(catcher),
+    )
+}
+
+/// The station of each chaser: the permutation with the shortest total way.
+fn best_assignment(c: &[DVec2; N_CHASERS], s: &[DVec2; N_CHASERS]) -> [usize; N_CHASERS] {
+    const PERMS: [[usize; 3]; 6] = [
+        [0, 1, 2],
+        [0, 2, 1],
+        [1, 0, 2],
+        [1, 2, 0],
+        [2, 0, 1],
+        [2, 1, 0],
+    ];
+    let cost = |p: &[usize; 3]| (0..N_CHASERS).map(|i| c[i].distance(s[p[i]])).sum::<f64>();
+    *PERMS
+        .iter()
+        .min_by(|a, b| cost(a).total_cmp(&cost(b)))
+        .expect("six permutations")
+}
+
+/// A push away from obstacles nearer than [`OBSTACLE_GAP`], growing as the gap closes.
+fn avoid_obstacles(sc: &Scenario, p: DVec2) -> DVec2 {
+    let w = &sc.world;
+    let reach = w.cfg.obstacle_radius + w.cfg.chaser.radius;
+    w.obstacles
+        .iter()
+        .map(|o| {
+            let d = p - *o;
+            let gap = d.length() - reach;
+            if gap < OBSTACLE_GAP {
+                d.normalize_or_zero() * (1.0 - gap.max(0.0) / OBSTACLE_GAP) * 1.5
+            } else {
+                DVec2::ZERO
+            }
+        })
+        .sum()
+}

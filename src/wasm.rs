@@ -124,6 +124,18 @@ impl Playground {
         Ok(self.tr.evaluate(1, seed as u64, true).map_err(js)?.frames)
     }
 
+    /// One episode of a scripted team (`greedy` or `encircle`, see `scripted.rs`) on this run's
+    /// task, as flat frames (start included), seeded by `seed`: what a team without learning
+    /// does.
+    pub fn scripted_episode(&self, policy: &str, seed: u32) -> Result<Vec<f32>, JsError> {
+        let policy = crate::scripted::Policy::parse(policy).map_err(js)?;
+        let ev = crate::evaluate::evaluate(&self.tr.cfg, 1, seed as u64, true, |sc, _| {
+            Ok(policy.actions(sc))
+        })
+        .map_err(js)?;
+        Ok(ev.frames)
+    }
+
     /// Merges `overrides_json` over the current config; it applies from the next episode to
     /// start, whose number is returned (the page marks it on the charts).
     pub fn apply(&mut self, overrides_json: &str) -> Result<u32, JsError> {

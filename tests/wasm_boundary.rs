@@ -35,6 +35,10 @@ fn playground_trains_in_chunks_and_exports_rows_of_the_schema_width() {
     assert!(pg.apply(r#"{"emotion": {"phi": 2}}"#).is_err());
     // Training has ended between episodes: the change applies from the next one to start.
     assert_eq!(pg.apply(r#"{"emotion": {"phi": 0.5}}"#).unwrap(), 4);
+    // A scripted team's episode: whole frames, and a name it does not know is an error.
+    let frames = pg.scripted_episode("greedy", 3).unwrap();
+    assert!(frames.len() >= 2 * FRAME_LEN && frames.len() % FRAME_LEN == 0);
+    assert!(pg.scripted_episode("rush", 3).is_err());
     // Play mode.
     pg.play_start(1);
     for _ in 0..5 {

@@ -214,8 +214,8 @@ let arena = null;
 function showFrames(frames, kind) {
   const v = state.view;
   const len = state.schema.frame.len;
-  if (kind === 'greedy') {
-    v.kind = 'greedy';
+  if (kind === 'greedy' || kind.startsWith('scripted-')) {
+    v.kind = kind;
     v.frames = frames;
     v.n = frames.length / len;
     v.t0 = performance.now();
@@ -226,7 +226,13 @@ function showFrames(frames, kind) {
     v.cur = frames;
     v.tCur = performance.now();
   }
-  $('view-kind').textContent = { greedy: 'replaying a recent greedy episode', watch: 'watching training live', play: 'you are the target' }[kind];
+  $('view-kind').textContent = {
+    greedy: 'replaying a recent greedy episode',
+    watch: 'watching training live',
+    play: 'you are the target',
+    'scripted-greedy': 'a naive team: every chaser straight at the target (no learning)',
+    'scripted-encircle': 'a scripted encircling team (no learning)',
+  }[kind];
 }
 
 /** The greedy replay's step counter: "step 12 of 29, caught" (or "not caught in 50"). */
@@ -248,7 +254,7 @@ function animate(now) {
   const v = state.view;
   const len = state.schema ? state.schema.frame.len : 0;
   const stepMs = 1000 / STEPS_PER_SECOND;
-  if (arena && v.kind === 'greedy' && v.n > 0) {
+  if (arena && v.frames && v.n > 0 && (v.kind === 'greedy' || v.kind.startsWith('scripted-'))) {
     const pos = (now - v.t0) / stepMs;
     const k = Math.floor(pos) % (v.n + 5); // hold the last frame half a second
     const a = Math.min(k, v.n - 1);
@@ -388,6 +394,14 @@ function wire() {
     if (r && r.n) renderExplainer($('explainer'), $('ex-episode'), r.row(r.n - 1), state.config);
   });
   $('pretrained').addEventListener('click', loadPretrained);
+  for (const policy of ['greedy', 'encircle']) {
+    $(`scripted-${policy}`).addEventListener('click', () => {
+      // Replays wait for training to pause, so that the next greedy replay does not cover them.
+      state.pendingStart = false;
+      broadcast({ type: MSG.PAUSE });
+      state.workers[viewIndex()].postMessage({ type: MSG.SCRIPTED, policy });
+    });
+  }
   $('play').addEventListener('click', () => {
     state.playing = !state.playing;
     $('play').setAttribute('aria-pressed', String(state.playing));

@@ -156,6 +156,12 @@ onmessage = async (e) => {
       case MSG.STEER:
         steer = { dx: m.dx, dy: m.dy };
         break;
+      case MSG.SCRIPTED: {
+        // A scripted team's episode to replay: what chasers do without learning.
+        const frames = pg.scripted_episode(m.policy, greedySeed++);
+        post(MSG.FRAMES, { frames, kind: `scripted-${m.policy}` }, [frames.buffer]);
+        break;
+      }
       case MSG.SANDBOX:
         // The same Rust emotion module as training, on the page's hand-made sequence.
         try {

@@ -11,10 +11,10 @@ let server;
 let chrome;
 const SHOTS = process.env.SCREENSHOTS; // a folder: write the README's screenshots there
 
-async function until(page, what, fn, ms = 60000) {
+async function until(page, what, fn, ms = 60000, arg = undefined) {
   const t0 = Date.now();
   while (Date.now() - t0 < ms) {
-    if (await page.evaluate(fn)) return;
+    if (await page.evaluate(fn, arg)) return;
     await new Promise((r) => setTimeout(r, 100));
   }
   throw new Error(`timed out waiting for ${what}`);
@@ -197,4 +197,15 @@ test('the shipped reference is the one gather wrote into results/', () => {
   const shipped = fs.readFileSync(path.join(WWW, 'public/reference/fixed1.json'), 'utf8');
   const made = fs.readFileSync(path.join(WWW, '../results/browser-fixed1/reference.json'), 'utf8');
   assert.equal(shipped, made);
+});
+
+test('the naive and the encircling scripted teams replay in the arena', async () => {
+  const { page, problems, close } = await open('?algo=maddpg-e&exp=random&preset=browser&seed=4&speed=fast');
+  for (const [button, kind, label] of [['scripted-greedy', 'scripted-greedy', /naive team/], ['scripted-encircle', 'scripted-encircle', /encircling/]]) {
+    await page.getByTestId(button).click();
+    await until(page, kind, (k) => window.__playground.view.kind === k && window.__playground.view.n >= 2, 10000, kind);
+    assert.match(await page.locator('#view-kind').textContent(), label);
+  }
+  assert.deepEqual(problems, []);
+  await close();
 });

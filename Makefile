@@ -16,7 +16,7 @@ PY := $(VENV)/bin/python
 
 .PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm \
         test-browser tools-chromium tools-cluster test-cluster \
-        mpe2-fixtures bench-env bench-update learn-browser bench-browser bench-first-chart reference
+        mpe2-fixtures bench-env bench-update learn-browser bench-browser bench-first-chart reference bench
 
 serve: tools pkg
 	cd www && npx vite --port $(PORT)
@@ -119,6 +119,21 @@ reference:
 	cargo run --release --quiet --bin maddpg-e -- compare --gather results/browser-fixed1 > /dev/null
 	mkdir -p www/public/reference
 	cp results/browser-fixed1/reference.json www/public/reference/fixed1.json
+
+# The training benchmark, native and wasm under Node, the same workload (src/experiments/bench.rs):
+# target/bench/native.json and target/bench/wasm-node.json, then the wasm/native ratios.
+BENCH_SCALE ?= 1
+bench: tools-rust
+	cargo build --release --quiet --bin maddpg-e
+	@mkdir -p target/bench
+	RAYON_NUM_THREADS=1 target/release/maddpg-e bench --json --scale $(BENCH_SCALE) --out target/bench/native.json
+	wasm-pack build --release --target nodejs --out-dir target/pkg-node
+	node bench/wasm-node.mjs $(BENCH_SCALE) target/bench/wasm-node.json
+	@python3 -c 'import json; n = json.load(open("target/bench/native.json")); w = json.load(open("target/bench/wasm-node.json")); \
+	  r = lambda a, b: "%.2fx" % (a / b); print("wasm/native: env", r(w["env_steps_per_s"], n["env_steps_per_s"]), \
+	  "| rounds 1024", r(w["update_rounds_per_s"]["1024"], n["update_rounds_per_s"]["1024"]), \
+	  "| rounds 256", r(w["update_rounds_per_s"]["256"], n["update_rounds_per_s"]["256"]), \
+	  "| act", r(n["act_us"], w["act_us"]), "| episode", r(n["episode_ms"], w["episode_ms"]))'
 
 bench-update:
 	cargo build --release --quiet --bin maddpg-e

@@ -16,7 +16,9 @@
 //! use maddpg_e::scripted::Policy;
 //! let mut cfg = Config::default();
 //! cfg.task.target = maddpg_e::config::TargetBehaviour::Static;
-//! // Against a target at rest, the greedy team finds it in every episode.
+//! cfg.task.criterion = maddpg_e::config::Criterion::Touch;
+//! // Against a target at rest, the greedy team touches it in every episode (containing it,
+//! // eq. 15, is another matter: see the README's table of the scripted teams).
 //! let ev = evaluate(&cfg, 2, 1, false, |sc, _| Ok(Policy::Greedy.actions(sc))).unwrap();
 //! assert_eq!(ev.successes, 2);
 //! ```

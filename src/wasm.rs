@@ -37,6 +37,16 @@ pub fn resolve_config(preset: &str, overrides_json: &str) -> Result<String, JsEr
     Ok(cfg.to_json())
 }
 
+/// The training benchmark of `experiments/bench.rs` in this build, as JSON (keys in
+/// `bench::KEYS`, plus `"target": "wasm"`); `scale` multiplies every workload.
+#[wasm_bindgen]
+pub fn bench_json(scale: f64) -> Result<String, JsError> {
+    let clock = || js_sys::Date::now() / 1000.0;
+    let mut v = crate::experiments::bench::run(&clock, scale).map_err(js)?;
+    v["target"] = serde_json::json!("wasm");
+    Ok(v.to_string())
+}
+
 /// The emotion sandbox: eqs. 10-14 over a hand-made sequence of episodes (see
 /// [`crate::emotion::sequence`]), with the emotion weights and rewards of `config_json` (a full
 /// or partial config). Inputs and outputs follow `schema.sandbox`.

@@ -519,3 +519,37 @@ fn eval_plays_a_scripted_team_and_refuses_bad_policies_in_one_line() {
         assert!(err.contains(want), "{args:?}: {err}");
     }
 }
+
+#[test]
+fn bench_writes_every_key_as_json() {
+    let base = tmp("bench");
+    let file = base.join("native.json");
+    let out = ok(cmd(&[
+        "bench",
+        "--json",
+        "--scale",
+        "0.002",
+        "--out",
+        file.to_str().unwrap(),
+    ])
+    .output()
+    .unwrap());
+    let printed: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let written: serde_json::Value = serde_json::from_slice(&read(file)).unwrap();
+    assert_eq!(printed, written);
+    assert_eq!(printed["target"], "native");
+    for k in maddpg_e::experiments::bench::KEYS {
+        assert!(printed.get(k).is_some(), "{k} missing");
+    }
+    for b in ["1024", "256"] {
+        assert!(
+            printed["update_rounds_per_s"][b].as_f64().unwrap() > 0.0,
+            "batch {b}"
+        );
+    }
+    for k in ["env_steps_per_s", "act_us", "episode_ms"] {
+        assert!(printed[k].as_f64().unwrap() > 0.0, "{k}");
+    }
+    let r = cmd(&["bench", "--scale", "0"]).output().unwrap();
+    assert!(String::from_utf8_lossy(&r.stderr).contains("--scale = 0 is outside (0, 100]"));
+}

@@ -71,3 +71,14 @@ fn the_sandbox_runs_eqs_10_to_14_and_refuses_bad_counts() {
     assert!(emotion_sequence("{}", vec![1.0, 0.0]).is_err());
     assert!(emotion_sequence(r#"{"emotion": {"k": 9}}"#, vec![1.0, 0.0, 0.0]).is_err());
 }
+
+#[wasm_bindgen_test]
+fn the_benchmark_runs_in_wasm_with_every_key() {
+    let v: serde_json::Value =
+        serde_json::from_str(&maddpg_e::wasm::bench_json(0.002).unwrap()).unwrap();
+    assert_eq!(v["target"], "wasm");
+    for k in maddpg_e::experiments::bench::KEYS {
+        assert!(v.get(k).is_some(), "{k} missing");
+    }
+    assert!(v["update_rounds_per_s"]["256"].as_f64().unwrap() > 0.0);
+}

@@ -1,6 +1,8 @@
 //! Experiments over many runs: per-run curves ([`curve`]), summaries over seeds ([`summary`]),
+//! the training benchmark ([`bench`]),
 //! and figures ([`figures`], native only).
 
+pub mod bench;
 pub mod curve;
 #[cfg(not(target_arch = "wasm32"))]
 pub mod figures;

@@ -9,38 +9,17 @@ use maddpg_e::scenario::Scenario;
 use maddpg_e::world::N_CHASERS;
 use maddpg_e::Error;
 
-/// Update rounds per second at `batch`, on a buffer of random transitions.
+/// Update rounds per second at `batch`, on a buffer of random transitions (the training
+/// benchmark's part, `experiments/bench.rs`).
 pub fn bench_update(batch: usize, rounds: usize) -> Result<(), Error> {
-    use maddpg_e::replay::{Replay, Transition};
+    use maddpg_e::experiments::bench::{random_replay, time_updates};
     let cfg = Config::default();
     let mut rng = Rng::new(1);
     let mut agents = maddpg_e::maddpg::Maddpg::new(&cfg.train, &mut rng)?;
-    let mut rb = Replay::new(10_000);
-    let mut o = vec![0f32; N_CHASERS * OBS_DIM];
-    let mut a = vec![0f32; N_CHASERS * 2];
-    let mut r = vec![0f32; N_CHASERS];
-    let mut n = vec![0f32; N_CHASERS * OBS_DIM];
-    for _ in 0..10_000 {
-        rng.fill_uniform(&mut o, 1.0);
-        rng.fill_uniform(&mut a, 1.0);
-        rng.fill_uniform(&mut r, 1.0);
-        rng.fill_uniform(&mut n, 1.0);
-        rb.push(&Transition {
-            obs: &o,
-            act: &a,
-            rew: &r,
-            next_obs: &n,
-            terminated: false,
-        });
-    }
-    let warm = rb.sample(batch, &mut rng);
-    agents.update(&warm)?;
+    let rb = random_replay(&mut rng, 10_000);
     let t0 = Instant::now();
-    for _ in 0..rounds {
-        let b = rb.sample(batch, &mut rng);
-        agents.update(&b)?;
-    }
-    let secs = t0.elapsed().as_secs_f64();
+    let clock = move || t0.elapsed().as_secs_f64();
+    let secs = time_updates(&mut agents, &rb, batch, rounds, &mut rng, &clock)?;
     println!(
         "{{\"batch\": {batch}, \"rounds\": {rounds}, \"seconds\": {secs:.3}, \"rounds_per_second\": {:.1}}}",
         rounds as f64 / secs

@@ -112,6 +112,19 @@ enum Command {
         #[arg(long)]
         criterion: Option<String>,
     },
+    /// The training benchmark: env steps/s, update rounds/s at batch 1024 and 256, the actors'
+    /// latency and one browser-preset episode (the same workload as the wasm build's).
+    Bench {
+        /// Print the results as one JSON object.
+        #[arg(long)]
+        json: bool,
+        /// Multiplies every workload (1.0: a few seconds per part).
+        #[arg(long, default_value_t = 1.0)]
+        scale: f64,
+        /// Also write the JSON to this file.
+        #[arg(long)]
+        out: Option<PathBuf>,
+    },
     /// Measure update rounds per second (all critics, actors and target updates).
     BenchUpdate {
         #[arg(long, default_value_t = 1024)]
@@ -376,6 +389,39 @@ fn run(cmd: Command) -> Result<i32, Error> {
                     },
                 })
             );
+            Ok(0)
+        }
+        Command::Bench { json, scale, out } => {
+            if !(scale.is_finite() && scale > 0.0 && scale <= 100.0) {
+                return Err(Error::Input(format!(
+                    "--scale = {scale} is outside (0, 100]"
+                )));
+            }
+            let t0 = std::time::Instant::now();
+            let clock = move || t0.elapsed().as_secs_f64();
+            let mut v = maddpg_e::experiments::bench::run(&clock, scale)?;
+            v["target"] = serde_json::json!("native");
+            if let Some(path) = &out {
+                if let Some(dir) = path.parent().filter(|d| !d.as_os_str().is_empty()) {
+                    std::fs::create_dir_all(dir)?;
+                }
+                std::fs::write(path, v.to_string() + "\n").map_err(|e| {
+                    Error::Input(format!("cannot write --out {}: {e}", path.display()))
+                })?;
+            }
+            if json {
+                println!("{v}");
+            } else {
+                let r = &v["update_rounds_per_s"];
+                println!(
+                    "env {:.0} steps/s; update rounds/s {:.1} (batch 1024), {:.1} (batch 256); act {:.1} us; browser episode {:.1} ms",
+                    v["env_steps_per_s"].as_f64().unwrap_or(f64::NAN),
+                    r["1024"].as_f64().unwrap_or(f64::NAN),
+                    r["256"].as_f64().unwrap_or(f64::NAN),
+                    v["act_us"].as_f64().unwrap_or(f64::NAN),
+                    v["episode_ms"].as_f64().unwrap_or(f64::NAN),
+                );
+            }
             Ok(0)
         }
         Command::BenchUpdate { batch, rounds } => {

@@ -1,0 +1,155 @@
+//! The training benchmark, one workload for every build: the same code runs natively
+//! (`maddpg-e bench --json`) and compiled to wasm under Node (`bench_json` on the wasm side), so
+//! their numbers compare. It times the learners' real update, not a copy.
+//!
+//! | key | what |
+//! |---|---|
+//! | `env_steps_per_s` | full environment steps (evading target, rewards, observations), random chaser actions |
+//! | `update_rounds_per_s` | `{"1024": .., "256": ..}`: critics, actors and targets of all chasers, random batches |
+//! | `act_us` | one action for each of the three chasers (batch 1), microseconds |
+//! | `episode_ms` | one training episode of the `browser` preset after the warm-up, updates included |
+//!
+//! The clock is passed in (wasm32 has no `std::time::Instant`); `scale` multiplies every
+//! workload (1.0: a few seconds per part natively).
+//!
+//! ```
+//! use maddpg_e::experiments::bench::{run, KEYS};
+//! let t0 = std::time::Instant::now();
+//! let clock = move || t0.elapsed().as_secs_f64();
+//! let v = run(&clock, 0.002).unwrap();
+//! for k in KEYS { assert!(v.get(k).is_some(), "{k}"); }
+//! ```
+
+use serde_json::{json, Value};
+
+use crate::config::{Config, Start};
+use crate::error::Result;
+use crate::maddpg::Maddpg;
+use crate::obs::{observe, OBS_DIM};
+use crate::replay::{Replay, Transition};
+use crate::rng::Rng;
+use crate::scenario::Scenario;
+use crate::trainer::Trainer;
+use crate::world::N_CHASERS;
+
+/// The keys every benchmark file holds.
+pub const KEYS: [&str; 4] = [
+    "env_steps_per_s",
+    "update_rounds_per_s",
+    "act_us",
+    "episode_ms",
+];
+
+/// The batch sizes whose update rounds are timed.
+pub const BATCHES: [usize; 2] = [1024, 256];
+
+fn at_least(x: f64, min: usize) -> usize {
+    (x.round() as usize).max(min)
+}
+
+/// A buffer of `n` transitions of uniform random numbers in [-1, 1].
+pub fn random_replay(rng: &mut Rng, n: usize) -> Replay {
+    let mut rb = Replay::new(n);
+    let (mut o, mut a, mut r, mut x) = (
+        vec![0f32; N_CHASERS * OBS_DIM],
+        vec![0f32; N_CHASERS * 2],
+        vec![0f32; N_CHASERS],
+        vec![0f32; N_CHASERS * OBS_DIM],
+    );
+    for _ in 0..n {
+        rng.fill_uniform(&mut o, 1.0);
+        rng.fill_uniform(&mut a, 1.0);
+        rng.fill_uniform(&mut r, 1.0);
+        rng.fill_uniform(&mut x, 1.0);
+        rb.push(&Transition {
+            obs: &o,
+            act: &a,
+            rew: &r,
+            next_obs: &x,
+            terminated: false,
+        });
+    }
+    rb
+}
+
+/// Seconds that `rounds` update rounds at `batch` take, after one warm-up round.
+pub fn time_updates(
+    agents: &mut Maddpg,
+    rb: &Replay,
+    batch: usize,
+    rounds: usize,
+    rng: &mut Rng,
+    clock: &dyn Fn() -> f64,
+) -> Result<f64> {
+    agents.update(&rb.sample(batch, rng))?;
+    let t0 = clock();
+    for _ in 0..rounds {
+        let b = rb.sample(batch, rng);
+        agents.update(&b)?;
+    }
+    Ok(clock() - t0)
+}
+
+/// Runs every part; `clock()` returns seconds.
+pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
+    let mut rng = Rng::new(1);
+    let cfg = Config::default();
+
+    // Environment steps.
+    let mut ecfg = cfg.clone();
+    ecfg.task.start = Start::Random;
+    let mut sc = Scenario::new(&ecfg);
+    sc.reset(&mut rng);
+    let mut obs = vec![0.0f32; N_CHASERS * OBS_DIM];
+    let steps = at_least(2_000_000.0 * scale, 1000);
+    let t0 = clock();
+    for _ in 0..steps {
+        let a: [[f64; 2]; N_CHASERS] =
+            std::array::from_fn(|_| [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)]);
+        let out = sc.step(&a, None, &mut rng);
+        observe(&sc, &mut obs);
+        if out.terminated || out.truncated {
+            sc.reset(&mut rng);
+        }
+    }
+    let env_steps_per_s = steps as f64 / (clock() - t0).max(1e-9);
+
+    // Update rounds on random transitions, and the actors' latency.
+    let mut agents = Maddpg::new(&cfg.train, &mut rng)?;
+    let rb = random_replay(&mut rng, 10_000);
+    let mut rounds = serde_json::Map::new();
+    for batch in BATCHES {
+        let k = at_least(100.0 * scale * 1024.0 / batch as f64, 2);
+        let secs = time_updates(&mut agents, &rb, batch, k, &mut rng, clock)?;
+        rounds.insert(batch.to_string(), json!(k as f64 / secs.max(1e-9)));
+    }
+    let o = rb.sample(1, &mut rng).obs;
+    let calls = at_least(20_000.0 * scale, 10);
+    let t0 = clock();
+    for _ in 0..calls {
+        agents.act(&o)?;
+    }
+    let act_us = (clock() - t0) * 1e6 / calls as f64;
+
+    // One training episode of the browser preset, past the warm-up, updates included.
+    let mut bcfg = Config::preset("browser")?;
+    bcfg.train.episodes = 1_000_000;
+    let mut tr = Trainer::new(bcfg)?;
+    while tr.updates() == 0 {
+        tr.run_episode()?;
+    }
+    let episodes = at_least(40.0 * scale, 1);
+    let t0 = clock();
+    for _ in 0..episodes {
+        tr.run_episode()?;
+    }
+    let episode_ms = (clock() - t0) * 1e3 / episodes as f64;
+
+    Ok(json!({
+        "env_steps_per_s": env_steps_per_s,
+        "update_rounds_per_s": rounds,
+        "act_us": act_us,
+        "episode_ms": episode_ms,
+        "workload": { "env_steps": steps, "act_calls": calls, "episodes": episodes, "scale": scale },
+    }))
+}

@@ -1,8 +1,6 @@
 // Controls built from what the worker reports: the emotion and reward sliders, the presets
 // table, and the downloads (model bytes, the metrics as CSV with the SPEC's columns).
-import { SLIDERS } from './url.js';
-
-const getPath = (obj, path) => path.reduce((o, k) => (o == null ? o : o[k]), obj);
+import { SLIDERS, getPath } from './url.js';
 
 /** One slider per SLIDERS entry at `cfg`'s value; `onChange(path, value)` after each change. */
 export function buildSliders(box, cfg, onChange) {

@@ -6,7 +6,9 @@
 import { MSG, STEPS_PER_SECOND } from './protocol.js';
 import { Arena } from './arena.js';
 import { Charts, Run } from './charts.js';
-import { SLIDERS, SEED_MAX, checkParams, droppedNotice, writeUrl as replaceUrl } from './url.js';
+import {
+  SLIDERS, SEED_MAX, checkParams, droppedNotice, getPath, setPath, writeUrl as replaceUrl,
+} from './url.js';
 import { loadReference, describe } from './reference.js';
 import { renderExplainer, playRow } from './explainer.js';
 import { Sandbox } from './sandbox.js';
@@ -55,12 +57,6 @@ function writeUrl() {
   replaceUrl(v);
 }
 
-function setPath(obj, path, value) {
-  let o = obj;
-  path.slice(0, -1).forEach((k) => (o = o[k] = o[k] || {}));
-  o[path[path.length - 1]] = value;
-}
-const getPath = (obj, path) => path.reduce((o, k) => (o == null ? o : o[k]), obj);
 
 /** The config fields this page sets over the preset. */
 function overrides(algorithm = $('algorithm').value) {

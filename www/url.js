@@ -15,6 +15,16 @@ export const SLIDERS = [
 
 export const SEED_MAX = 4294967295;
 
+/** The value at a config path (`['emotion', 'k']`), undefined where it is missing. */
+export const getPath = (obj, path) => path.reduce((o, k) => (o == null ? o : o[k]), obj);
+
+/** Sets the value at a config path, making the objects on the way. */
+export function setPath(obj, path, value) {
+  let o = obj;
+  path.slice(0, -1).forEach((k) => (o = o[k] = o[k] || {}));
+  o[path[path.length - 1]] = value;
+}
+
 /** URL keys of the select controls: each allows the values of its <select> in the page. */
 const SELECTS = { algo: 'algorithm', exp: 'experiment', preset: 'preset', speed: 'speed' };
 

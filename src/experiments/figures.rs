@@ -13,14 +13,7 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use crate::error::{Error, Result};
-use crate::experiments::curve::Curve;
-use crate::experiments::summary::{band, AlgoSummary, Band};
-
-/// One algorithm's runs.
-pub struct Series<'a> {
-    pub algorithm: &'a str,
-    pub curves: Vec<&'a Curve>,
-}
+use crate::experiments::summary::{band, AlgoSummary, Band, Series};
 
 const FONT_PATHS: [&str; 3] = [
     "/usr/share/fonts/truetype/dejavu/DejaVuSans.ttf",

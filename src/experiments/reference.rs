@@ -6,7 +6,9 @@
 //! ```
 //! use maddpg_e::experiments::curve::Curve;
 //! use maddpg_e::experiments::reference::{reference_json, COLUMNS};
-//! let json = reference_json("fixed1", "maddpg-e compare ...", &[("maddpg", vec![&Curve::default()])]);
+//! use maddpg_e::experiments::summary::Series;
+//! let empty = Curve::default();
+//! let json = reference_json("fixed1", "maddpg-e compare ...", &[Series { algorithm: "maddpg", curves: vec![&empty] }]);
 //! let v: serde_json::Value = serde_json::from_str(&json).unwrap();
 //! assert_eq!(v["algorithms"]["maddpg"]["seeds"], 1);
 //! assert_eq!(COLUMNS[0], "return_total");
@@ -14,8 +16,7 @@
 
 use serde_json::{json, Map, Value};
 
-use crate::experiments::curve::Curve;
-use crate::experiments::summary::band;
+use crate::experiments::summary::{band, Series};
 
 /// The columns a reference carries (block means; `score` / 5 is the success rate).
 pub const COLUMNS: [&str; 6] = ["return_total", "return_ext", "score", "H", "E", "C"];
@@ -32,9 +33,13 @@ fn short(x: f64) -> Value {
 }
 
 /// The reference of one experiment: per algorithm its seeds' curves.
-pub fn reference_json(experiment: &str, source: &str, runs: &[(&str, Vec<&Curve>)]) -> String {
+pub fn reference_json(experiment: &str, source: &str, runs: &[Series]) -> String {
     let mut algos = Map::new();
-    for (name, curves) in runs {
+    for Series {
+        algorithm: name,
+        curves,
+    } in runs
+    {
         let mut cols = Map::new();
         let mut episodes = Vec::new();
         for col in COLUMNS {

@@ -123,6 +123,12 @@ pub fn mean_std(xs: &[f64]) -> (f64, f64) {
     (m, var.sqrt())
 }
 
+/// One algorithm's runs, each by its curve (the figures' and the reference's input).
+pub struct Series<'a> {
+    pub algorithm: &'a str,
+    pub curves: Vec<&'a Curve>,
+}
+
 /// Per block: (last episode, mean over seeds, std over seeds).
 pub type Band = Vec<(f64, f64, f64)>;
 

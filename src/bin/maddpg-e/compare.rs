@@ -17,8 +17,8 @@ use serde::{Deserialize, Serialize};
 
 use maddpg_e::config::{Algorithm, Config, Start};
 use maddpg_e::experiments::curve::{parse_episodes, Curve};
-use maddpg_e::experiments::figures::{self, Series};
-use maddpg_e::experiments::summary::{self, RunSummary};
+use maddpg_e::experiments::figures;
+use maddpg_e::experiments::summary::{self, RunSummary, Series};
 use maddpg_e::Error;
 
 use crate::run::{self, Existing, Outcome};
@@ -172,10 +172,11 @@ pub fn run_local(req: &Request, out: &Path, jobs: usize, existing: Existing) -> 
     } else {
         Existing::Resume
     };
-    // Validate every run's config before anything starts.
-    for (a, s) in &runs {
-        req.run_config(a, *s)?;
-    }
+    // Every run's config, made (and so validated) before anything starts.
+    let configs = runs
+        .iter()
+        .map(|(a, s)| req.run_config(a, *s))
+        .collect::<Result<Vec<Config>, Error>>()?;
     run::catch_signals();
     let multi = MultiProgress::new();
     let total = (runs.len() * req.episodes) as u64;
@@ -231,9 +232,8 @@ pub fn run_local(req: &Request, out: &Path, jobs: usize, existing: Existing) -> 
                         }
                     }
                 };
-                let cfg = req.run_config(algo, *seed).expect("validated above");
                 let dir = run::run_dir(out, algo, *seed);
-                match run::train_in(cfg, &dir, run_existing, &progress) {
+                match run::train_in(configs[k].clone(), &dir, run_existing, &progress) {
                     Ok(Outcome::Finished(s)) => {
                         finished.fetch_add(1, Ordering::SeqCst);
                         let line = format!(
@@ -409,7 +409,8 @@ pub fn gather(out: &Path) -> Result<(), Error> {
         ),
         Err(_) => "maddpg-e compare --gather DIR".into(),
     };
-    run::write_atomic(out, "summary.csv", summary::summary_csv(&algos).as_bytes())?;
+    let summary_csv = summary::summary_csv(&algos);
+    run::write_atomic(out, "summary.csv", summary_csv.as_bytes())?;
     run::write_atomic(out, "runs.csv", summary::runs_csv(&runs).as_bytes())?;
     run::write_atomic(
         out,
@@ -428,12 +429,8 @@ pub fn gather(out: &Path) -> Result<(), Error> {
                 .collect(),
         })
         .collect();
-    let refs: Vec<(&str, Vec<&Curve>)> = series
-        .iter()
-        .map(|s| (s.algorithm, s.curves.clone()))
-        .collect();
     let reference =
-        maddpg_e::experiments::reference::reference_json(experiments[0], &command, &refs);
+        maddpg_e::experiments::reference::reference_json(experiments[0], &command, &series);
     run::write_atomic(out, "reference.json", (reference + "\n").as_bytes())?;
     let figs = figures::write_all(out, &series, &algos, experiments[0]);
     eprintln!(
@@ -446,7 +443,7 @@ pub fn gather(out: &Path) -> Result<(), Error> {
             format!("; not finished: {}", unfinished.join(", "))
         }
     );
-    print!("{}", summary::summary_csv(&algos));
+    print!("{summary_csv}");
     // The summary is written first, so a figure that cannot be drawn loses nothing.
     figs.map(|_| ())
 }

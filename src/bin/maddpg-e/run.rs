@@ -17,7 +17,7 @@ use std::time::Instant;
 
 use maddpg_e::config::Config;
 use maddpg_e::experiments::curve::{parse_episodes, Curve};
-use maddpg_e::metrics::csv_header;
+use maddpg_e::metrics::{csv_header, METRIC_COLUMNS};
 use maddpg_e::trainer::Trainer;
 use maddpg_e::Error;
 
@@ -268,7 +268,7 @@ fn finish(
     let seed = tr.cfg.train.seed;
     let ev = tr.evaluate(GREEDY_EPISODES, seed + GREEDY_SEED_OFFSET, false)?;
     let score = maddpg_e::metrics::column("score").expect("a column");
-    let success = |r: &[[f64; 24]]| {
+    let success = |r: &[[f64; METRIC_COLUMNS.len()]]| {
         if r.is_empty() {
             f64::NAN
         } else {
@@ -292,7 +292,7 @@ fn finish(
         "mean_return_total": mean("return_total"),
         "mean_score": mean("score"),
         "mean_search_time": mean("search_time"),
-        "greedy_success": ev.successes as f64 / GREEDY_EPISODES as f64,
+        "greedy_success": ev.success_rate(),
         "greedy_mean_search_time": ev.mean_search_time,
         "greedy_episodes": GREEDY_EPISODES,
         "greedy_seed": seed + GREEDY_SEED_OFFSET,

@@ -341,6 +341,12 @@ pub struct EvadeConfig {
     pub cruise: f64,
     /// How far ahead the target checks that its way is clear of walls and obstacles (0: off).
     pub lookahead: f64,
+    /// A heading is a way out only if its look-ahead segment stays this far from every chaser;
+    /// with none, the hemmed-in target stands still (0: off, it always runs).
+    pub clearance: f64,
+    /// Slowing down to turn back: for a wanted heading more than 90 degrees off its own (error
+    /// e), the speed is times 1 + turn_brake cos e (0: off; 1: it stops to turn right round).
+    pub turn_brake: f64,
 }
 
 impl Default for EvadeConfig {
@@ -350,7 +356,9 @@ impl Default for EvadeConfig {
             repel_range: 0.3,
             noise: 0.2,
             cruise: 0.5,
-            lookahead: 0.3,
+            lookahead: 0.5,
+            clearance: 0.4,
+            turn_brake: 0.75,
         }
     }
 }
@@ -581,8 +589,9 @@ impl Config {
     /// `browser` differs from `paper` (Table 2) only where a browser tab needs it: 3,000
     /// episodes, batch 256, a 100k replay, updates every 25 steps from 2,560 transitions on,
     /// DDPG's learning rates (Lillicrap et al. 2016: actor 1e-4, critic 1e-3; with 1e-3 for both,
-    /// one seed in three collapsed), and the `touch` search criterion (eq. 15's `contain` is so
-    /// strict that a short run rarely sees a success to learn from; see the README).
+    /// one seed in three collapsed), the `touch` search criterion (eq. 15's `contain` is so
+    /// strict that a short run rarely sees a success to learn from; see the README), and, for
+    /// now, the evading target as it was before the task's calibration.
     pub fn preset(name: &str) -> Result<Config> {
         let mut c = Config::default();
         match name {
@@ -597,6 +606,14 @@ impl Config {
                 t.actor_lr = 1e-4;
                 t.critic_lr = 1e-3;
                 c.task.criterion = Criterion::Touch;
+                // For now the target that runs whatever the chasers do (before the task's
+                // calibration, README "A task that needs the team"): on the calibrated task no
+                // learner has yet learned to catch within 3,000 episodes, and a page should show
+                // a team that learns something.
+                let e = &mut c.task.evade;
+                e.lookahead = 0.3;
+                e.clearance = 0.0;
+                e.turn_brake = 0.0;
             }
             other => {
                 return Err(Error::Config(format!(
@@ -722,6 +739,8 @@ impl Config {
         c.range("task.evade.noise", t.evade.noise, 0.0, 2.0, false);
         c.range("task.evade.cruise", t.evade.cruise, 0.0, 1.0, false);
         c.range("task.evade.lookahead", t.evade.lookahead, 0.0, 2.0, false);
+        c.range("task.evade.clearance", t.evade.clearance, 0.0, 1.0, false);
+        c.range("task.evade.turn_brake", t.evade.turn_brake, 0.0, 1.0, false);
         c.range("task.walk_turn_noise", t.walk_turn_noise, 0.0, 10.0, false);
 
         let r = &self.reward;

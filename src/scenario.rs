@@ -338,13 +338,19 @@ impl Scenario {
                 let nearest = nearest2.sqrt();
                 let mut dir = flee.normalize_or_zero() + self.repulsion(me.pos);
                 dir += DVec2::new(rng.normal(), rng.normal()) * task.evade.noise;
-                let dir = self.avoid_traps(me.pos, dir);
-                let frac = if nearest < task.evade.panic_range {
+                let (dir, free) = self.avoid_traps(me.pos, dir);
+                let frac = if !free {
+                    0.0 // hemmed in: no way out that clears the chasers, so it stands
+                } else if nearest < task.evade.panic_range {
                     1.0
                 } else {
                     task.evade.cruise
                 };
-                self.steer(dir, frac)
+                // Slow down to turn back: at full speed its turning circle (radius 1.3 / 6 =
+                // 0.22) would carry it into the chaser it is turning away from.
+                let err = wrap_angle(dir.y.atan2(dir.x) - me.heading);
+                let turn = 1.0 + task.evade.turn_brake * err.cos().min(0.0);
+                self.steer(dir, frac * turn)
             }
             TargetBehaviour::Random => {
                 self.walk_heading =
@@ -361,14 +367,22 @@ impl Scenario {
     /// 1.3's flee-plus-repulsion sum) as a tie-breaker. The sum alone can balance in a corner
     /// pocket, where a lone chaser then catches the target; SPEC 1.3 wants the team, not one
     /// chaser, to corner it.
-    fn avoid_traps(&self, p: DVec2, dir: DVec2) -> DVec2 {
+    ///
+    /// With `task.evade.clearance` > 0 a heading is a way out only if its look-ahead segment
+    /// stays that far from every chaser and clear of walls and obstacles; the second value says
+    /// whether any heading is one. A lone chaser always leaves one (straight away from it, or
+    /// along a wall); a team around the target, or chasers and a wall, can leave none. That is
+    /// what makes the task need the team: the target, faster than any chaser, stops only when
+    /// hemmed in.
+    fn avoid_traps(&self, p: DVec2, dir: DVec2) -> (DVec2, bool) {
         let w = &self.world;
         let look = self.cfg.task.evade.lookahead;
         let r = w.cfg.target.radius;
         let want = dir.normalize_or_zero();
         if look <= 0.0 {
-            return dir;
+            return (dir, true);
         }
+        let clear = self.cfg.task.evade.clearance;
         let reach = w.cfg.obstacle_radius + r;
         let lim = w.cfg.arena_half - r;
         // |p + L u - c|^2 = |p - c|^2 + 2 L u.(p - c) + L^2: the offsets are computed once and
@@ -377,6 +391,7 @@ impl Scenario {
         let obstacles: [DVec2; N_OBSTACLES] = std::array::from_fn(|j| p - w.obstacles[j]);
         let sq = |d: DVec2, u: DVec2| d.length_squared() + 2.0 * look * u.dot(d) + look * look;
         let mut best = (f64::NEG_INFINITY, want);
+        let mut best_free = (f64::NEG_INFINITY, None);
         for &u in &self.headings {
             let q = p + u * look;
             // Overlap with a wall or an obstacle, at a steep cost per unit.
@@ -396,8 +411,23 @@ impl Scenario {
             if score > best.0 {
                 best = (score, u);
             }
+            if clear > 0.0 && blocked == 0.0 && score > best_free.0 {
+                // A heading that leads away from chaser c (u.d >= 0, d = p - c) never nears
+                // it; one that leads towards it must pass it at `clear` or more.
+                let passes = chasers.iter().all(|d| {
+                    let along = (-u.dot(*d)).min(look);
+                    along <= 0.0 || (*d + u * along).length_squared() >= clear * clear
+                });
+                if passes {
+                    best_free = (score, Some(u));
+                }
+            }
         }
-        best.1
+        match (clear > 0.0, best_free.1) {
+            (false, _) => (best.1, true),
+            (true, Some(u)) => (u, true),
+            (true, None) => (best.1, false),
+        }
     }
 
     /// Push away from walls and obstacles closer than `repel_range`: `1/gap - 1/range` along

@@ -4,11 +4,11 @@
 //! - `encircle`: the paper's "encircling strategy". The chasers take stations 120 degrees apart
 //!   on a ring around the target, one on the side it would escape to (away from the chasers'
 //!   centroid), each station assigned to the chaser that makes the total way shortest. Once the
-//!   ring is formed, the chaser nearest the target goes in, aiming where the target will be and
-//!   slowing to land on it, while the other two hold a tighter ring, so that the catcher
-//!   overlaps no teammate (eq. 15 forbids it). Walls bound the
-//!   stations (a station beyond a wall is pulled inside: the wall closes that side), and
-//!   chasers steer around obstacles.
+//!   ring is formed, or the target stands (the evading target stops only when hemmed in), the
+//!   chaser nearest the target goes in, aiming where the target will be and braking to land on
+//!   it, while the other two brake onto a tighter ring and keep clear of the catcher, so that it
+//!   overlaps no teammate (eq. 15 forbids it). Walls bound the stations (a station beyond a wall
+//!   is pulled inside: the wall closes that side), and chasers steer around obstacles.
 //!
 //! ```
 //! use maddpg_e::config::Config;
@@ -29,13 +29,19 @@ use crate::error::{Error, Result};
 use crate::scenario::Scenario;
 use crate::world::{N_CHASERS, TARGET};
 
-/// The ring's radius while the chasers take their stations.
-const RING: f64 = 0.3;
-/// The ring the two holding chasers keep while the third goes in: a chaser disc (0.075) apart
-/// from the catcher's, with room to spare.
-const HOLD: f64 = 0.22;
+/// The ring's radius while the chasers take their stations: inside the evading target's
+/// clearance (0.4) at every heading, since a ring of radius R passes a heading through its
+/// widest gap at R sin 60 = 0.30.
+const RING: f64 = 0.35;
+/// The ring the two holding chasers keep while the third goes in: more than two chaser radii
+/// (0.15) from the catcher on the target, so that eq. 15's no-overlap clause holds.
+const HOLD: f64 = 0.25;
 /// A chaser this close to its station counts as in place.
 const IN_PLACE: f64 = 0.12;
+/// Holders keep this far from the catcher (two chaser radii, 0.15, and a margin).
+const KEEP: f64 = 0.2;
+/// A target slower than this stands: the ring has hemmed it in.
+const STANDING: f64 = 0.05;
 /// Stations stay this far inside the walls.
 const WALL_MARGIN: f64 = 0.1;
 /// Chasers steer around obstacles closer than this gap.
@@ -76,8 +82,22 @@ impl Policy {
             if catcher == Some(i) {
                 return arrive(sc, i);
             }
-            let dir = (goals[i] - p).normalize_or_zero() + avoid_obstacles(sc, p);
-            sc.steer_mover(i, dir, 1.0)
+            let mut dir = (goals[i] - p).normalize_or_zero() + avoid_obstacles(sc, p);
+            if let Some(k) = catcher {
+                // Holders keep clear of the catcher: eq. 15 fails if it overlaps a teammate.
+                let away = p - sc.world.movers[k].pos;
+                let gap = away.length();
+                if gap < KEEP {
+                    dir += away.normalize_or_zero() * 2.0 * (1.0 - gap / KEEP);
+                }
+            }
+            let frac = if self == Policy::Greedy {
+                1.0
+            } else {
+                // Slow down at the station, rather than orbit it.
+                braking_frac(sc, goals[i].distance(p))
+            };
+            sc.steer_mover(i, dir, frac)
         })
     }
 }
@@ -90,9 +110,24 @@ fn arrive(sc: &Scenario, i: usize) -> [f64; 2] {
     let t = w.movers[TARGET];
     let dt = w.cfg.dt;
     let ahead = t.pos + DVec2::from_angle(t.heading) * t.speed * dt;
-    let gap = ahead - w.movers[i].pos;
-    let frac = (gap.length() / (w.cfg.chaser.max_speed * dt)).min(1.0);
+    let me = w.movers[i];
+    let gap = ahead - me.pos;
+    let d = gap.length();
+    // Braking to land on it, and slower while it faces away (it turns on the spot rather than
+    // orbiting the target).
+    let facing = DVec2::from_angle(me.heading)
+        .dot(gap.normalize_or_zero())
+        .max(0.0);
+    let frac = braking_frac(sc, d) * facing * facing;
     sc.steer_mover(i, gap, frac)
+}
+
+/// The fraction of top speed from which a chaser can still brake to a stop over `d`
+/// (v^2 = 2 a d), and no more than covers `d` in one step.
+fn braking_frac(sc: &Scenario, d: f64) -> f64 {
+    let spec = sc.world.cfg.chaser;
+    let brake = (2.0 * spec.accel * d).sqrt().min(d / sc.world.cfg.dt);
+    (brake / spec.max_speed).min(1.0)
 }
 
 /// Where each chaser heads under `encircle`, and the catcher once the ring is formed.
@@ -112,8 +147,11 @@ fn encircle_goals(sc: &Scenario) -> ([DVec2; N_CHASERS], Option<usize>) {
     };
     let ring = stations(RING);
     let order = best_assignment(&c, &ring);
+    // The ring is formed when every chaser is at its station, or all are near, or the target
+    // stands (an evading target stops only when it sees no way out).
     let formed = (0..N_CHASERS).all(|i| c[i].distance(ring[order[i]]) <= IN_PLACE)
-        || c.iter().all(|p| p.distance(t) <= RING + IN_PLACE);
+        || c.iter().all(|p| p.distance(t) <= RING + IN_PLACE)
+        || w.movers[TARGET].speed < STANDING;
     if !formed {
         return (std::array::from_fn(|i| ring[order[i]]), None);
     }

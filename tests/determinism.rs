@@ -123,3 +123,35 @@ fn evading_target_flees_and_outruns_a_lone_chaser() {
         assert!(min_d > 0.125, "seed {seed}: min distance {min_d}");
     }
 }
+
+#[test]
+fn evading_target_stands_only_when_hemmed_in() {
+    // SPEC 1.3 as calibrated (README, "A task that needs the team"): a heading is a way out when
+    // its 0.5 look-ahead clears walls and obstacles and passes no chaser closer than 0.4. A ring
+    // of three chasers at 0.3 passes every heading within 0.3 sin 60 = 0.26 of a chaser: the
+    // target brakes (eq. 4, a1 = -1). One chaser at 0.3 leaves it the way straight away: it runs
+    // at full throttle. Obstacles far in the corners; no noise, so that the answer is exact.
+    let v = glam::DVec2::new;
+    let mut cfg = Config::default();
+    cfg.task.evade.noise = 0.0;
+    let ring = |deg: f64| glam::DVec2::from_angle(deg.to_radians()) * 0.3;
+    let obstacles = [v(-0.75, -0.75), v(0.75, 0.75)];
+    let step_target = |chasers: [glam::DVec2; 3]| {
+        let mut sc = maddpg_e::scenario::Scenario::new(&cfg);
+        let start = maddpg_e::scenario::StartState {
+            chasers,
+            target: v(0.0, 0.0),
+            obstacles,
+        };
+        sc.reset_to(&start, &[0.0; 4]);
+        sc.world.movers[3].speed = 1.0;
+        sc.step(&[[0.0, 0.0]; 3], None, &mut Rng::new(1));
+        sc.world.movers[3].speed
+    };
+    // Hemmed in: from 1.0 down by a1 * accel * dt = 4 * 0.1.
+    let hemmed = step_target([ring(90.0), ring(210.0), ring(330.0)]);
+    assert!((hemmed - 0.6).abs() < 1e-12, "{hemmed}");
+    // One chaser near, the others far in the corners: up to top speed 1.3 (1.0 + 0.4, capped).
+    let lone = step_target([ring(180.0), v(-0.9, 0.9), v(0.9, -0.9)]);
+    assert!((lone - 1.3).abs() < 1e-12, "{lone}");
+}

@@ -44,16 +44,18 @@ fn greedy_turns_each_chaser_towards_the_target_at_full_throttle() {
 #[test]
 fn encircle_stations_are_a_ring_with_one_on_the_escape_side_assigned_by_shortest_way() {
     let v = DVec2::new;
-    // Chasers west of the target: its escape side is east (+x).
-    let sc = at(
+    // Chasers west of the target: its escape side is east (+x). The target runs (a standing
+    // target counts as hemmed in: see the next test).
+    let mut sc = at(
         [v(-0.6, 0.2), v(-0.6, -0.2), v(-0.7, 0.0)],
         v(0.0, 0.0),
         [0.0; 4],
     );
+    sc.world.movers[3].speed = 1.0;
     let (goals, catcher) = Policy::Encircle.goals(&sc);
     assert_eq!(catcher, None, "the ring is not formed yet");
     for g in &goals {
-        assert!((g.length() - 0.3).abs() < 1e-12, "radius 0.3: {g}");
+        assert!((g.length() - 0.35).abs() < 1e-12, "radius 0.35: {g}");
     }
     let mut angles: Vec<f64> = goals
         .iter()
@@ -70,22 +72,54 @@ fn encircle_stations_are_a_ring_with_one_on_the_escape_side_assigned_by_shortest
 #[test]
 fn encircle_closes_in_with_one_catcher_once_the_ring_is_formed() {
     let v = DVec2::new;
-    let ring = |deg: f64| DVec2::from_angle(deg.to_radians()) * 0.3;
+    let ring = |deg: f64| DVec2::from_angle(deg.to_radians()) * 0.35;
     // Chasers on their stations (centroid at the target: the escape side defaults to +x).
-    let sc = at(
+    let mut sc = at(
         [ring(0.0) * 0.9, ring(120.0), ring(-120.0)],
         v(0.0, 0.0),
         [0.0; 4],
     );
+    sc.world.movers[3].speed = 1.0;
     let (goals, catcher) = Policy::Encircle.goals(&sc);
     assert_eq!(catcher, Some(0), "the nearest chaser goes in");
     assert_eq!(goals[0], v(0.0, 0.0));
     for g in &goals[1..] {
         assert!(
-            (g.length() - 0.22).abs() < 1e-12,
+            (g.length() - 0.25).abs() < 1e-12,
             "the others hold the tighter ring: {g}"
         );
     }
+}
+
+#[test]
+fn encircle_goes_in_on_a_standing_target_though_off_station() {
+    // The evading target stops only when it sees no way out: the nearest chaser then goes in
+    // at once, the others take the holding ring.
+    let v = DVec2::new;
+    let sc = at(
+        [v(-0.6, 0.2), v(-0.6, -0.2), v(-0.2, 0.0)],
+        v(0.0, 0.0),
+        [0.0; 4],
+    );
+    let (goals, catcher) = Policy::Encircle.goals(&sc);
+    assert_eq!(catcher, Some(2));
+    assert_eq!(goals[2], v(0.0, 0.0));
+}
+
+#[test]
+fn encircle_brakes_to_land_on_the_target() {
+    // The catcher, 0.05 short of a standing target and facing it at full speed, slows down:
+    // from 1.0 it can brake to a stop over 0.05 only at sqrt(2 * 3 * 0.05) = 0.55 or less, and
+    // covers 0.05 in one step at 0.5; eq. 4 gives dv = (0.5 - 1.0) / (3 * 0.1) < -1: full brake.
+    let v = DVec2::new;
+    let mut sc = at(
+        [v(-0.05, 0.0), v(0.0, 0.25), v(0.0, -0.25)],
+        v(0.0, 0.0),
+        [0.0; 4],
+    );
+    sc.world.movers[0].speed = 1.0;
+    let a = Policy::Encircle.actions(&sc);
+    assert_eq!(a[0], [0.0, -1.0]);
 }
 
 #[test]
@@ -99,13 +133,40 @@ fn unknown_policies_are_refused_by_name() {
 
 #[test]
 fn greedy_rushes_fixed1_under_touch_and_the_evaluation_counts_team_catches() {
-    // The rush the task issue describes: chaser 2 starts 0.4 from a target at rest and touches
+    // The rush the task issue describes, on the target as it was before the task's calibration
+    // (the `browser` preset's, for now): chaser 2 starts 0.4 from a target at rest and touches
     // it before the target is up to speed, in every episode (fixed starts, seeded noise).
-    let mut cfg = Config::default();
+    let mut cfg = Config::preset("browser").unwrap();
     cfg.task.start = Start::Fixed1;
     cfg.task.criterion = Criterion::Touch;
     let ev = evaluate(&cfg, 10, 3, false, |sc, _| Ok(Policy::Greedy.actions(sc))).unwrap();
     assert_eq!(ev.successes, 10);
     assert!(ev.mean_search_time <= 1.0, "{}", ev.mean_search_time);
     assert!(ev.team_catches <= ev.successes);
+}
+
+#[cfg(not(target_arch = "wasm32"))] // 18,000 episodes: natively only
+#[test]
+fn the_calibrated_task_needs_the_team() {
+    // The calibration's goal (README, "A task that needs the team"), measured as in the README's
+    // table (seeds 1-3, 1,000 episodes each, pooled): under eq. 15 the greedy team succeeds in
+    // at most 20 % of episodes on every start, the encircling script in at least 60 %.
+    for start in [Start::Fixed1, Start::Fixed2, Start::Random] {
+        let mut cfg = Config::default();
+        cfg.task.start = start;
+        cfg.task.criterion = Criterion::Contain;
+        let rate = |p: Policy| {
+            let caught: usize = (1..=3)
+                .map(|seed| {
+                    evaluate(&cfg, 1000, seed, false, |sc, _| Ok(p.actions(sc)))
+                        .unwrap()
+                        .successes
+                })
+                .sum();
+            caught as f64 / 3000.0
+        };
+        let (greedy, encircle) = (rate(Policy::Greedy), rate(Policy::Encircle));
+        assert!(greedy <= 0.2, "{start:?}: greedy {greedy}");
+        assert!(encircle >= 0.6, "{start:?}: encircle {encircle}");
+    }
 }

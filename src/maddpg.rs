@@ -27,11 +27,35 @@ use crate::world::N_CHASERS;
 
 const N: usize = N_CHASERS;
 
-/// Mean losses of one update round, per chaser.
+/// Mean losses of one update round, per chaser, and what diagnoses a collapse: the scale of
+/// the critics' values and rewards, and the gradient norms before clipping.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Losses {
     pub critic: f64,
     pub actor: f64,
+    /// Mean Q_i(o, a) over the batch and the chasers.
+    pub q_mean: f64,
+    /// Mean |R| of the batch's rewards (eq. 13 scales r_e by C for MADDPG-E).
+    pub reward_abs: f64,
+    /// Norm of all critic gradients together, before clipping (mean over chasers).
+    pub critic_grad: f64,
+    /// The same for the actors.
+    pub actor_grad: f64,
+}
+
+/// The norm of the gradients of `vars` in `grads`, per chaser (the first axis of each batched
+/// variable), averaged over chasers.
+fn grad_norm(grads: &candle_core::backprop::GradStore, vars: &[Var]) -> Result<f64> {
+    let mut sq = vec![0f64; N];
+    for var in vars {
+        if let Some(g) = grads.get(var.as_tensor()) {
+            let per: Vec<f32> = g.sqr()?.reshape((N, ()))?.sum(1)?.to_vec1()?;
+            for (s, p) in sq.iter_mut().zip(per) {
+                *s += p as f64;
+            }
+        }
+    }
+    Ok(sq.iter().map(|s| s.sqrt()).sum::<f64>() / N as f64)
 }
 
 /// The learners of all chasers: actors, critics, their targets and optimizers.
@@ -164,9 +188,12 @@ impl Maddpg {
         let q = self
             .critic
             .forward(&Tensor::cat(&[&obs, &act], 1)?.unsqueeze(0)?)?;
+        let q_mean = q.mean_all()?.to_scalar::<f32>()? as f64;
+        let reward_abs = b.rew.iter().map(|r| r.abs() as f64).sum::<f64>() / b.rew.len() as f64;
         let critic_loss = (q - y)?.sqr()?.mean_all()?;
         // Each critic has its own parameters: the sum of per-chaser means is N x the mean.
         let mut grads = (&critic_loss * N as f64)?.backward()?;
+        let critic_grad = grad_norm(&grads, &self.critic_vars)?;
         clip_grad_norm(&mut grads, &self.critic_vars, self.cfg.grad_clip)?;
         self.critic_opt.step(&grads)?;
 
@@ -187,6 +214,7 @@ impl Maddpg {
         let actor_loss =
             ((q.mean_all()? * -1.0)? + (pre.sqr()?.mean_all()? * self.cfg.actor_reg)?)?;
         let mut grads = (&actor_loss * N as f64)?.backward()?;
+        let actor_grad = grad_norm(&grads, &self.actor_vars)?;
         clip_grad_norm(&mut grads, &self.actor_vars, self.cfg.grad_clip)?;
         self.actor_opt.step(&grads)?;
 
@@ -196,6 +224,10 @@ impl Maddpg {
         Ok(Losses {
             critic: critic_loss.to_scalar::<f32>()? as f64,
             actor: actor_loss.to_scalar::<f32>()? as f64,
+            q_mean,
+            reward_abs,
+            critic_grad,
+            actor_grad,
         })
     }
 

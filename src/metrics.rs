@@ -13,7 +13,7 @@
 use crate::config::{Algorithm, Start};
 
 /// The columns, in order.
-pub const METRIC_COLUMNS: [&str; 24] = [
+pub const METRIC_COLUMNS: [&str; 30] = [
     "episode",
     "algorithm",
     "experiment",
@@ -38,7 +38,17 @@ pub const METRIC_COLUMNS: [&str; 24] = [
     "actor_loss",
     "icm_loss",
     "noise_sigma",
+    "closest",
+    "blocked",
+    "q_mean",
+    "reward_abs",
+    "critic_grad",
+    "actor_grad",
 ];
+
+/// How many leading columns files from before the diagnostics (`closest` onwards) have; they
+/// read with the later columns as NaN.
+pub const COLUMNS_V1: usize = 24;
 
 /// `algorithm` column values, by code.
 pub const ALGORITHM_CODES: [&str; 3] = ["maddpg", "maddpg-icm", "maddpg-e"];
@@ -85,6 +95,17 @@ pub struct MetricRow {
     pub actor_loss: f64,
     pub icm_loss: f64,
     pub noise_sigma: f64,
+    /// The closest any chaser came to the target in the episode.
+    pub closest: f64,
+    /// Chaser-steps inside eq. 15's window but overlapping a teammate or an obstacle.
+    pub blocked: usize,
+    /// Mean over this episode's update rounds of the critics' mean Q(o, a) on the batch.
+    pub q_mean: f64,
+    /// ... of the batch's mean |reward| (the scale C puts on the critics' targets).
+    pub reward_abs: f64,
+    /// ... of the critics' and the actors' gradient norms before clipping.
+    pub critic_grad: f64,
+    pub actor_grad: f64,
 }
 
 impl MetricRow {
@@ -123,6 +144,12 @@ impl MetricRow {
             self.actor_loss,
             self.icm_loss,
             self.noise_sigma,
+            self.closest,
+            self.blocked as f64,
+            self.q_mean,
+            self.reward_abs,
+            self.critic_grad,
+            self.actor_grad,
         ]
     }
 
@@ -135,7 +162,7 @@ impl MetricRow {
                 "algorithm" => self.algorithm.name().to_string(),
                 "experiment" => self.experiment.name().to_string(),
                 "episode" | "seed" | "steps" | "collisions" | "K_joy" | "K_sad" | "K_fear"
-                | "E" => {
+                | "E" | "blocked" => {
                     format!("{}", *x as u64)
                 }
                 _ => format!("{x}"),

@@ -93,14 +93,19 @@ pub struct StepOutcome {
     pub searched: [bool; N_CHASERS],
     /// Chaser i collided with an obstacle, another chaser or a bound (the paper's state 3).
     pub fear: [bool; N_CHASERS],
+    /// Chaser i's distance to the target.
+    pub distance: [f64; N_CHASERS],
+    /// Chaser i is as close as the criterion asks but overlaps a teammate or an obstacle, so it
+    /// has not searched the target (eq. 15's overlap clauses; never under `touch`).
+    pub blocked: [bool; N_CHASERS],
     /// A search success ended the episode: the bootstrap is masked.
     pub terminated: bool,
     /// The episode ran out of steps: the bootstrap is kept.
     pub truncated: bool,
 }
 
-/// What the emotion module needs of an episode, gathered step by step.
-#[derive(Clone, Copy, Debug, Default, PartialEq)]
+/// What the emotion module needs of an episode, gathered step by step, and two diagnostics.
+#[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EpisodeTally {
     /// Chaser i searched the target at least once.
     pub searched: [bool; N_CHASERS],
@@ -113,6 +118,25 @@ pub struct EpisodeTally {
     pub collisions: usize,
     /// The step (1-based) at which the target was searched.
     pub success_step: Option<usize>,
+    /// The closest any chaser came to the target (infinite before the first step).
+    pub closest: f64,
+    /// Chaser-steps blocked inside eq. 15's window (see [`StepOutcome::blocked`]).
+    pub blocked: usize,
+}
+
+impl Default for EpisodeTally {
+    fn default() -> Self {
+        EpisodeTally {
+            searched: [false; N_CHASERS],
+            feared: [false; N_CHASERS],
+            distance_sum: [0.0; N_CHASERS],
+            steps: 0,
+            collisions: 0,
+            success_step: None,
+            closest: f64::INFINITY,
+            blocked: 0,
+        }
+    }
 }
 
 impl EpisodeTally {
@@ -123,6 +147,8 @@ impl EpisodeTally {
             self.feared[i] |= out.fear[i];
             self.distance_sum[i] += out.rewards[i].distance;
             self.collisions += out.fear[i] as usize;
+            self.closest = self.closest.min(out.distance[i]);
+            self.blocked += out.blocked[i] as usize;
         }
         if out.terminated && self.success_step.is_none() {
             self.success_step = Some(self.steps);
@@ -303,9 +329,13 @@ impl Scenario {
             }
             out.fear[i] = hit_obstacle || crowded || at_bound || w.contacts.wall[i];
 
+            out.distance[i] = d;
             out.searched[i] = match self.cfg.task.criterion {
                 // eq. 15: no overlap with chasers or obstacles, and |D_i - D_t| <= R_i - R_t.
-                Criterion::Contain => !hit_obstacle && !crowded && d <= rc - rt,
+                Criterion::Contain => {
+                    out.blocked[i] = d <= rc - rt && (hit_obstacle || crowded);
+                    !hit_obstacle && !crowded && d <= rc - rt
+                }
                 Criterion::Touch => d <= rc + rt,
             };
             if out.searched[i] {

@@ -324,8 +324,13 @@ impl Trainer {
         if let Some(icm) = self.icm.as_mut() {
             self.sums.icm_loss += icm.update(&batch, self.cfg.train.grad_clip)?;
         }
-        self.sums.losses.critic += losses.critic;
-        self.sums.losses.actor += losses.actor;
+        let l = &mut self.sums.losses;
+        l.critic += losses.critic;
+        l.actor += losses.actor;
+        l.q_mean += losses.q_mean;
+        l.reward_abs += losses.reward_abs;
+        l.critic_grad += losses.critic_grad;
+        l.actor_grad += losses.actor_grad;
         self.sums.updates += 1;
         self.updates += 1;
         Ok(())
@@ -401,6 +406,12 @@ impl Trainer {
                 f64::NAN
             },
             noise_sigma: s.sigma,
+            closest: self.sc.tally.closest,
+            blocked: self.sc.tally.blocked,
+            q_mean: per_update(s.losses.q_mean),
+            reward_abs: per_update(s.losses.reward_abs),
+            critic_grad: per_update(s.losses.critic_grad),
+            actor_grad: per_update(s.losses.actor_grad),
         });
     }
 

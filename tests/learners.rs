@@ -59,6 +59,29 @@ fn critic_loss_falls_on_a_fixed_batch() {
 }
 
 #[test]
+fn update_diagnostics_are_the_batch_q_the_reward_scale_and_raw_gradient_norms() {
+    let mut m = Maddpg::new(&small_train(), &mut Rng::new(1)).unwrap();
+    let b = batch(64, -2.5, false, 2);
+    let q = m.q_values(&b).unwrap();
+    let want_q = q.iter().flatten().map(|&x| x as f64).sum::<f64>() / (3.0 * 64.0);
+    let l = m.update(&b).unwrap();
+    // Q before the step, on the batch's own actions.
+    assert!((l.q_mean - want_q).abs() < 1e-5, "{} vs {want_q}", l.q_mean);
+    assert_eq!(l.reward_abs, 2.5);
+    // Norms before clipping: a fresh critic's gradient on rewards of -2.5 is well over the clip.
+    assert!(
+        l.critic_grad > 0.5 && l.critic_grad.is_finite(),
+        "{}",
+        l.critic_grad
+    );
+    assert!(
+        l.actor_grad > 0.0 && l.actor_grad.is_finite(),
+        "{}",
+        l.actor_grad
+    );
+}
+
+#[test]
 fn terminated_masks_the_bootstrap_and_truncation_does_not() {
     // Every transition pays 1. Terminal: Q -> 1. Not terminal: Q -> 1 + 0.98 Q' grows past 1.
     let cfg = TrainConfig {

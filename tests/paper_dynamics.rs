@@ -247,3 +247,24 @@ fn episode_tally_gives_the_emotion_counts() {
     assert_eq!(sc.tally.collisions, 2);
     assert!(out.terminated);
 }
+
+#[test]
+fn the_tally_keeps_the_closest_approach_and_the_blocked_steps() {
+    // Chaser 0 sits on the target (0.01 off: inside eq. 15's 0.025 window) but chaser 1 is 0.1
+    // from it (< 0.15, the discs overlap): no search, one blocked chaser-step; the closest
+    // approach is 0.01. Under `touch` the same state is a search, and nothing is blocked.
+    let chasers = [v(0.01, 0.0), v(0.11, 0.0), v(0.0, -0.6)];
+    let mut sc = scene(chasers, v(0.0, 0.0), far_obstacles(), Criterion::Contain);
+    let out = still(&mut sc);
+    assert!(!out.terminated);
+    assert_eq!(out.blocked, [true, false, false]);
+    assert_eq!(sc.tally.blocked, 1);
+    assert!(
+        (sc.tally.closest - 0.01).abs() < 1e-12,
+        "{}",
+        sc.tally.closest
+    );
+    let out = still_near(chasers, v(0.0, 0.0), Criterion::Touch);
+    assert!(out.terminated);
+    assert_eq!(out.blocked, [false; 3]);
+}

@@ -20,7 +20,7 @@
 //! ```
 
 use crate::error::{Error, Result};
-use crate::metrics::{column, ALGORITHM_CODES, EXPERIMENT_CODES, METRIC_COLUMNS};
+use crate::metrics::{column, ALGORITHM_CODES, COLUMNS_V1, EXPERIMENT_CODES, METRIC_COLUMNS};
 
 /// Episodes per block.
 pub const BLOCK: usize = 100;
@@ -86,8 +86,13 @@ impl Curve {
 
     /// The header line (no newline).
     pub fn header() -> String {
+        Curve::header_of(NCOL)
+    }
+
+    /// The header of a file with the first `ncol` metric columns.
+    fn header_of(ncol: usize) -> String {
         let mut h = vec!["first_episode", "last_episode", "episodes"];
-        h.extend(METRIC_COLUMNS.iter().skip(1));
+        h.extend(METRIC_COLUMNS.iter().take(ncol).skip(1));
         h.join(",")
     }
 
@@ -113,23 +118,29 @@ impl Curve {
         out
     }
 
-    /// Reads CSV text written by [`Curve::to_csv`].
+    /// Reads CSV text written by [`Curve::to_csv`], or by a version from before the diagnostic
+    /// columns (those read as NaN).
     pub fn parse(text: &str) -> Result<Curve> {
         let mut lines = text.lines();
-        if lines.next() != Some(Curve::header().as_str()) {
+        let head = lines.next();
+        let ncol = if head == Some(Curve::header().as_str()) {
+            NCOL
+        } else if head == Some(Curve::header_of(COLUMNS_V1).as_str()) {
+            COLUMNS_V1
+        } else {
             return Err(Error::Input(
                 "curve.csv: the header is not the one this version writes".into(),
             ));
-        }
+        };
         let mut blocks = Vec::new();
         for (i, line) in lines.enumerate() {
             let bad = |what: &str| Error::Input(format!("curve.csv line {}: {what}", i + 2));
             let cells: Vec<&str> = line.split(',').collect();
-            if cells.len() != NCOL + 2 {
+            if cells.len() != ncol + 2 {
                 return Err(bad(&format!(
                     "{} cells, expected {}",
                     cells.len(),
-                    NCOL + 2
+                    ncol + 2
                 )));
             }
             let int = |s: &str| {
@@ -137,9 +148,9 @@ impl Curve {
                     .map_err(|_| bad(&format!("{s} is not a count")))
             };
             let (first, last, n) = (int(cells[0])?, int(cells[1])?, int(cells[2])?);
-            let mut means = [0.0; NCOL];
+            let mut means = [f64::NAN; NCOL];
             means[0] = (first + last) as f64 / 2.0;
-            for k in 1..NCOL {
+            for k in 1..ncol {
                 means[k] = metric_cell(k, cells[k + 2]).map_err(|w| bad(&w))?;
             }
             blocks.push(Block {
@@ -173,19 +184,24 @@ fn metric_cell(k: usize, s: &str) -> std::result::Result<f64, String> {
 /// Reads `episodes.csv` text into numeric rows (as [`crate::metrics::MetricRow::numeric`]).
 pub fn parse_episodes(text: &str) -> Result<Vec<[f64; NCOL]>> {
     let mut lines = text.lines();
-    if lines.next() != Some(crate::metrics::csv_header().as_str()) {
+    let head = lines.next();
+    let ncol = if head == Some(crate::metrics::csv_header().as_str()) {
+        NCOL
+    } else if head == Some(METRIC_COLUMNS[..COLUMNS_V1].join(",").as_str()) {
+        COLUMNS_V1
+    } else {
         return Err(Error::Input(
             "episodes.csv: the header is not the one this version writes".into(),
         ));
-    }
+    };
     let mut rows = Vec::new();
     for (i, line) in lines.enumerate() {
         let bad = |what: &str| Error::Input(format!("episodes.csv line {}: {what}", i + 2));
         let cells: Vec<&str> = line.split(',').collect();
-        if cells.len() != NCOL {
-            return Err(bad(&format!("{} cells, expected {NCOL}", cells.len())));
+        if cells.len() != ncol {
+            return Err(bad(&format!("{} cells, expected {ncol}", cells.len())));
         }
-        let mut r = [0.0; NCOL];
+        let mut r = [f64::NAN; NCOL];
         for (k, s) in cells.iter().enumerate() {
             r[k] = metric_cell(k, s).map_err(|w| bad(&w))?;
         }

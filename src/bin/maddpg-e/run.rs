@@ -116,6 +116,12 @@ pub fn read_summary(dir: &Path) -> Result<serde_json::Value, Error> {
 fn cut_csv(path: &Path, episodes: usize) -> Result<(), Error> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| Error::Input(format!("cannot read {}: {e}", path.display())))?;
+    if text.lines().next() != Some(csv_header().as_str()) {
+        return Err(Error::Input(format!(
+            "{} has other columns than this version writes (an earlier version's run): finish it with that version, or use --force to start it again",
+            path.display()
+        )));
+    }
     let mut end = 0;
     for (k, line) in text.split_inclusive('\n').enumerate() {
         if k > episodes {

@@ -46,7 +46,7 @@ pub struct Losses {
 /// The norm of the gradients of `vars` in `grads`, per chaser (the first axis of each batched
 /// variable), averaged over chasers.
 fn grad_norm(grads: &candle_core::backprop::GradStore, vars: &[Var]) -> Result<f64> {
-    let mut sq = vec![0f64; N];
+    let mut sq = [0f64; N];
     for var in vars {
         if let Some(g) = grads.get(var.as_tensor()) {
             let per: Vec<f32> = g.sqr()?.reshape((N, ()))?.sum(1)?.to_vec1()?;

@@ -161,6 +161,9 @@ pub struct TrainConfig {
     /// `paper` run and 5-30 s of a `browser` run here, so an interruption loses under a minute.
     /// It changes nothing in the results.
     pub checkpoint_every: usize,
+    /// How an update round is computed: `fast` (hand-written passes, `src/fastmlp.rs`) or
+    /// `candle` (candle's ops and autograd). They agree to float rounding, not bit for bit.
+    pub engine: Engine,
     /// The curiosity module of `maddpg-icm`.
     pub icm: IcmConfig,
 }
@@ -186,9 +189,21 @@ impl Default for TrainConfig {
             noise_end: 0.05,
             noise_decay: 0.6,
             checkpoint_every: 1_000,
+            engine: Engine::Fast,
             icm: IcmConfig::default(),
         }
     }
+}
+
+/// How the learners' update round is computed.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Engine {
+    /// Hand-written forward and backward passes on the `gemm` kernels.
+    #[default]
+    Fast,
+    /// candle's tensor operations and autograd (every run before the fast engine).
+    Candle,
 }
 
 /// The presets, by name: `paper` (Table 2) and `browser` (small enough to learn in a tab).

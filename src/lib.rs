@@ -12,6 +12,7 @@ pub mod emotion;
 pub mod error;
 pub mod evaluate;
 pub mod experiments;
+pub mod fastmlp;
 pub mod frame;
 pub mod icm;
 pub mod maddpg;

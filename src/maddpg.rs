@@ -17,13 +17,15 @@ use candle_nn::{VarBuilder, VarMap};
 
 use crate::adam::Adam;
 
-use crate::config::TrainConfig;
+use crate::config::{Engine, TrainConfig};
 use crate::error::Result;
 use crate::nets::{clip_grad_norm, init_mlp, soft_update, sorted_vars, BatchedMlp};
 use crate::obs::OBS_DIM;
 use crate::replay::{Batch, ACT_DIM};
 use crate::rng::Rng;
 use crate::world::N_CHASERS;
+
+mod fast;
 
 const N: usize = N_CHASERS;
 
@@ -162,7 +164,15 @@ impl Maddpg {
         self.critic_opt.set_learning_rate(critic);
     }
 
-    /// One update round: every critic, every actor, then the targets.
+    /// One update round on the engine `train.engine` names.
+    pub fn update_round(&mut self, b: &Batch) -> Result<Losses> {
+        match self.cfg.engine {
+            Engine::Fast => self.update_fast(b),
+            Engine::Candle => self.update(b),
+        }
+    }
+
+    /// One update round on candle: every critic, every actor, then the targets.
     pub fn update(&mut self, b: &Batch) -> Result<Losses> {
         let dev = &Device::Cpu;
         let bs = b.size;

@@ -81,11 +81,11 @@ pub fn time_updates(
     rng: &mut Rng,
     clock: &dyn Fn() -> f64,
 ) -> Result<f64> {
-    agents.update(&rb.sample(batch, rng))?;
+    agents.update_round(&rb.sample(batch, rng))?;
     let t0 = clock();
     for _ in 0..rounds {
         let b = rb.sample(batch, rng);
-        agents.update(&b)?;
+        agents.update_round(&b)?;
     }
     Ok(clock() - t0)
 }

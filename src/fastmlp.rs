@@ -1,0 +1,258 @@
+//! A hand-written forward and backward pass for one chaser's MLP of a [`crate::nets::BatchedMlp`]
+//! (f32, ReLU between layers, linear output), for the learners' update round.
+//!
+//! candle spends most of a small network's time outside the matmuls: one allocation and one
+//! pass per operation (bias add, ReLU, its backward, broadcasts, copies). Here each layer is one
+//! matmul by the `gemm` crate (the kernels candle itself calls, with their runtime choice of
+//! AVX2/FMA natively and SIMD128 in wasm) plus one fused pass for bias and ReLU; the backward
+//! pass is two matmuls and one fused pass per layer. Inputs can be strided views (chaser i's
+//! columns of a batch row), so nothing is copied to call it. `tests/learners.rs` checks forward
+//! values, gradients and a whole update round against the candle path.
+//!
+//! ```
+//! use maddpg_e::fastmlp::{forward, Layers, View};
+//! // One layer 2 -> 1 for one chaser: y = 3 x0 - x1 + 0.5.
+//! let layers = Layers { dims: vec![2, 1], w: vec![vec![3.0, -1.0]], b: vec![vec![0.5]], n: 1 };
+//! let x = [1.0f32, 2.0, 0.0, 1.0];
+//! let trace = forward(&layers, 0, View { data: &x, offset: 0, stride: 2 }, 2);
+//! assert_eq!(trace.output(), &[1.5, -0.5]);
+//! ```
+
+use candle_nn::VarMap;
+
+use crate::error::{Error, Result};
+
+/// Every layer's weights and biases of `n` chasers' MLPs, as plain f32 (candle's layout:
+/// weight `[n, in, out]` row-major, bias `[n, 1, out]`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Layers {
+    /// Widths, input first.
+    pub dims: Vec<usize>,
+    /// Per layer, `n * in * out` weights.
+    pub w: Vec<Vec<f32>>,
+    /// Per layer, `n * out` biases.
+    pub b: Vec<Vec<f32>>,
+    pub n: usize,
+}
+
+impl Layers {
+    /// Copies the parameters named `PREFIX.lK.weight` / `PREFIX.lK.bias` out of `vm`.
+    pub fn read(vm: &VarMap, prefix: &str, n: usize, dims: &[usize]) -> Result<Layers> {
+        let data = vm.data().lock().expect("var map lock");
+        let get = |name: String| -> Result<Vec<f32>> {
+            let v = data
+                .get(&name)
+                .ok_or_else(|| Error::Checkpoint(format!("the network lacks {name}")))?;
+            Ok(v.as_tensor().flatten_all()?.to_vec1::<f32>()?)
+        };
+        let mut w = Vec::new();
+        let mut b = Vec::new();
+        for k in 0..dims.len() - 1 {
+            w.push(get(format!("{prefix}.l{k}.weight"))?);
+            b.push(get(format!("{prefix}.l{k}.bias"))?);
+        }
+        Ok(Layers {
+            dims: dims.to_vec(),
+            w,
+            b,
+            n,
+        })
+    }
+
+    fn weight(&self, k: usize, chaser: usize) -> &[f32] {
+        let size = self.dims[k] * self.dims[k + 1];
+        &self.w[k][chaser * size..(chaser + 1) * size]
+    }
+
+    fn bias(&self, k: usize, chaser: usize) -> &[f32] {
+        let out = self.dims[k + 1];
+        &self.b[k][chaser * out..(chaser + 1) * out]
+    }
+}
+
+/// Rows of a matrix inside a larger buffer: row r, column c at `offset + r * stride + c`.
+#[derive(Clone, Copy, Debug)]
+pub struct View<'a> {
+    pub data: &'a [f32],
+    pub offset: usize,
+    pub stride: usize,
+}
+
+/// What the backward pass needs of a forward pass: each layer's output (after ReLU for hidden
+/// layers, whose positive entries are also the ReLU's mask).
+#[derive(Clone, Debug)]
+pub struct Trace {
+    chaser: usize,
+    rows: usize,
+    /// `outs[k]`: layer k's output, `rows x dims[k + 1]`.
+    outs: Vec<Vec<f32>>,
+}
+
+impl Trace {
+    /// The network's output, `rows x dims.last()`, row-major.
+    pub fn output(&self) -> &[f32] {
+        self.outs.last().expect("at least one layer")
+    }
+}
+
+/// One chaser's gradients: per layer, weight `in * out` and bias `out`.
+#[derive(Clone, Debug)]
+pub struct Grads {
+    pub w: Vec<Vec<f32>>,
+    pub b: Vec<Vec<f32>>,
+}
+
+/// `dst (m x n, row-major) = [dst +] A B`, A(i, j) = `a[i * ars + j * acs]`, B(i, j) =
+/// `b[i * brs + j * bcs]`: one call of the `gemm` kernels, single-threaded.
+#[allow(clippy::too_many_arguments)]
+fn matmul(
+    (m, n, k): (usize, usize, usize),
+    dst: &mut [f32],
+    accumulate: bool,
+    (a, ars, acs): (&[f32], usize, usize),
+    (b, brs, bcs): (&[f32], usize, usize),
+) {
+    assert!(dst.len() >= m * n, "matmul: destination too small");
+    if m == 0 || n == 0 {
+        return;
+    }
+    if k > 0 {
+        assert!(
+            a.len() > (m - 1) * ars + (k - 1) * acs,
+            "matmul: lhs too small"
+        );
+        assert!(
+            b.len() > (k - 1) * brs + (n - 1) * bcs,
+            "matmul: rhs too small"
+        );
+    }
+    // SAFETY: the asserts above keep every index gemm reads or writes inside the slices, and
+    // dst does not alias a or b (it is a unique borrow).
+    unsafe {
+        gemm::gemm(
+            m,
+            n,
+            k,
+            dst.as_mut_ptr(),
+            1,
+            n as isize,
+            accumulate,
+            a.as_ptr(),
+            acs as isize,
+            ars as isize,
+            b.as_ptr(),
+            bcs as isize,
+            brs as isize,
+            1.0,
+            1.0,
+            false,
+            false,
+            false,
+            gemm::Parallelism::None,
+        );
+    }
+}
+
+/// Chaser `chaser`'s forward pass on `rows` input rows.
+pub fn forward(l: &Layers, chaser: usize, x: View, rows: usize) -> Trace {
+    let last = l.dims.len() - 2;
+    let mut outs: Vec<Vec<f32>> = Vec::with_capacity(last + 1);
+    for k in 0..=last {
+        let (din, dout) = (l.dims[k], l.dims[k + 1]);
+        let mut z = vec![0f32; rows * dout];
+        {
+            let (a, ars) = match k {
+                0 => (&x.data[x.offset..], x.stride),
+                _ => (&outs[k - 1][..], din),
+            };
+            matmul(
+                (rows, dout, din),
+                &mut z,
+                false,
+                (a, ars, 1),
+                (l.weight(k, chaser), dout, 1),
+            );
+        }
+        let bias = l.bias(k, chaser);
+        // Branch-free loops, so that they vectorise.
+        for row in z.chunks_exact_mut(dout) {
+            if k < last {
+                for (v, b) in row.iter_mut().zip(bias) {
+                    *v = (*v + b).max(0.0); // ReLU
+                }
+            } else {
+                for (v, b) in row.iter_mut().zip(bias) {
+                    *v += b;
+                }
+            }
+        }
+        outs.push(z);
+    }
+    Trace { chaser, rows, outs }
+}
+
+/// The backward pass from `d_out` (the loss's gradient by the output, `rows x dims.last()`):
+/// the parameters' gradients, and, if `want_input`, the gradient by the input (`rows x dims[0]`).
+pub fn backward(
+    l: &Layers,
+    x: View,
+    t: &Trace,
+    d_out: &[f32],
+    want_params: bool,
+    want_input: bool,
+) -> (Option<Grads>, Option<Vec<f32>>) {
+    let rows = t.rows;
+    let nl = l.dims.len() - 1;
+    let mut gw = vec![Vec::new(); nl];
+    let mut gb = vec![Vec::new(); nl];
+    let mut dz = d_out.to_vec();
+    let mut d_input = None;
+    for k in (0..nl).rev() {
+        let (din, dout) = (l.dims[k], l.dims[k + 1]);
+        let (a, ars) = match k {
+            0 => (&x.data[x.offset..], x.stride),
+            _ => (&t.outs[k - 1][..], din),
+        };
+        if want_params {
+            // dW = A^T dZ: A^T(i, j) = A(j, i).
+            let mut w = vec![0f32; din * dout];
+            matmul(
+                (din, dout, rows),
+                &mut w,
+                false,
+                (a, 1, ars),
+                (&dz, dout, 1),
+            );
+            let mut b = vec![0f32; dout];
+            for row in dz.chunks_exact(dout) {
+                for (s, v) in b.iter_mut().zip(row) {
+                    *s += v;
+                }
+            }
+            gw[k] = w;
+            gb[k] = b;
+        }
+        if k == 0 && !want_input {
+            break;
+        }
+        // dA = dZ W^T, then through the previous layer's ReLU (its output is > 0 where open).
+        let mut da = vec![0f32; rows * din];
+        matmul(
+            (rows, din, dout),
+            &mut da,
+            false,
+            (&dz, dout, 1),
+            (l.weight(k, t.chaser), 1, dout),
+        );
+        if k == 0 {
+            d_input = Some(da);
+            break;
+        }
+        for (g, a) in da.iter_mut().zip(&t.outs[k - 1]) {
+            *g = if *a > 0.0 { *g } else { 0.0 };
+        }
+        dz = da;
+    }
+    let grads = want_params.then_some(Grads { w: gw, b: gb });
+    (grads, d_input)
+}

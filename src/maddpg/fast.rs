@@ -1,0 +1,172 @@
+//! [`Maddpg::update`]'s round on the hand-written MLP passes of [`crate::fastmlp`]
+//! (`train.engine = fast`): the same equations, in the same order, on the same parameters.
+//! Forward and backward passes run here; the gradients then go through the same clipping,
+//! Adam and soft target updates as the candle path, so checkpoints and resumes do not care which
+//! engine ran. Results agree with the candle path to float rounding (`tests/learners.rs`), not
+//! bit for bit.
+
+use candle_core::backprop::GradStore;
+use candle_core::{Device, Tensor};
+use candle_nn::VarMap;
+
+use super::{actor_dims, critic_dims, grad_norm, Losses, Maddpg, N};
+use crate::error::{Error, Result};
+use crate::fastmlp::{backward, forward, Grads, Layers, View};
+use crate::nets::{clip_grad_norm, soft_update};
+use crate::obs::OBS_DIM;
+use crate::replay::{Batch, ACT_DIM};
+
+/// Chaser i's observation columns of a batch of joint observations.
+fn obs_of(data: &[f32], i: usize) -> View<'_> {
+    View {
+        data,
+        offset: i * OBS_DIM,
+        stride: N * OBS_DIM,
+    }
+}
+
+/// Whole rows of a critic's input.
+fn rows(data: &[f32], stride: usize) -> View<'_> {
+    View {
+        data,
+        offset: 0,
+        stride,
+    }
+}
+
+/// Puts each chaser's gradients into `store` as the batched `[N, in, out]` / `[N, 1, out]`
+/// tensors of the variables `PREFIX.lK.*` in `vm`.
+fn store_grads(
+    store: &mut GradStore,
+    vm: &VarMap,
+    prefix: &str,
+    dims: &[usize],
+    grads: &[Grads],
+) -> Result<()> {
+    let data = vm.data().lock().expect("var map lock");
+    let var = |name: String| {
+        data.get(&name)
+            .ok_or_else(|| Error::Checkpoint(format!("the network lacks {name}")))
+    };
+    for k in 0..dims.len() - 1 {
+        let (din, dout) = (dims[k], dims[k + 1]);
+        let w: Vec<f32> = grads.iter().flat_map(|g| g.w[k].iter().copied()).collect();
+        let b: Vec<f32> = grads.iter().flat_map(|g| g.b[k].iter().copied()).collect();
+        let wt = Tensor::from_vec(w, (N, din, dout), &Device::Cpu)?;
+        let bt = Tensor::from_vec(b, (N, 1, dout), &Device::Cpu)?;
+        store.insert(var(format!("{prefix}.l{k}.weight"))?.as_tensor(), wt);
+        store.insert(var(format!("{prefix}.l{k}.bias"))?.as_tensor(), bt);
+    }
+    Ok(())
+}
+
+impl Maddpg {
+    /// One update round, as [`Maddpg::update`], on the hand-written passes.
+    pub fn update_fast(&mut self, b: &Batch) -> Result<Losses> {
+        let bs = b.size;
+        let (jo, ja) = (N * OBS_DIM, N * ACT_DIM);
+        let ci = jo + ja; // a critic's input: every observation, then every action
+        let (ad, cd) = (actor_dims(self.cfg.hidden), critic_dims(self.cfg.hidden));
+        let gamma = self.cfg.gamma as f32;
+
+        // 1. Critic, eq. 8, with the target actors' actions computed once for all critics.
+        let t_actor = Layers::read(&self.target_actor_vm, "actor", N, &ad)?;
+        let t_critic = Layers::read(&self.target_critic_vm, "critic", N, &cd)?;
+        let mut next_in = vec![0f32; bs * ci];
+        let mut cur_in = vec![0f32; bs * ci];
+        for r in 0..bs {
+            next_in[r * ci..r * ci + jo].copy_from_slice(&b.next_obs[r * jo..(r + 1) * jo]);
+            cur_in[r * ci..r * ci + jo].copy_from_slice(&b.obs[r * jo..(r + 1) * jo]);
+            cur_in[r * ci + jo..(r + 1) * ci].copy_from_slice(&b.act[r * ja..(r + 1) * ja]);
+        }
+        for i in 0..N {
+            let t = forward(&t_actor, i, obs_of(&b.next_obs, i), bs);
+            for (r, a) in t.output().chunks_exact(ACT_DIM).enumerate() {
+                for (k, v) in a.iter().enumerate() {
+                    next_in[r * ci + jo + i * ACT_DIM + k] = v.tanh();
+                }
+            }
+        }
+        let critic = Layers::read(&self.critic_vm, "critic", N, &cd)?;
+        let (mut critic_loss, mut q_sum) = (0f64, 0f64);
+        let mut grads = Vec::with_capacity(N);
+        for i in 0..N {
+            let q_next = forward(&t_critic, i, rows(&next_in, ci), bs);
+            let q = forward(&critic, i, rows(&cur_in, ci), bs);
+            let mut d_q = vec![0f32; bs];
+            let mut loss = 0f64;
+            for (r, d) in d_q.iter_mut().enumerate() {
+                // y = R + gamma (1 - terminated) Q'; truncation is not masked.
+                let y = b.rew[r * N + i] + q_next.output()[r] * (1.0 - b.terminated[r]) * gamma;
+                let e = q.output()[r] - y;
+                loss += (e * e) as f64;
+                q_sum += q.output()[r] as f64;
+                // The loss is the sum over critics of each one's mean (N x the mean of all).
+                *d = 2.0 * e / bs as f32;
+            }
+            critic_loss += loss / bs as f64;
+            let (g, _) = backward(&critic, rows(&cur_in, ci), &q, &d_q, true, false);
+            grads.push(g.expect("parameter gradients were asked for"));
+        }
+        let mut store = GradStore::default();
+        store_grads(&mut store, &self.critic_vm, "critic", &cd, &grads)?;
+        let critic_grad = grad_norm(&store, &self.critic_vars)?;
+        clip_grad_norm(&mut store, &self.critic_vars, self.cfg.grad_clip)?;
+        self.critic_opt.step(&store)?;
+
+        // 2. Actor, eq. 7, through the updated critics: chaser i's action slots take mu_i(o_i).
+        let critic = Layers::read(&self.critic_vm, "critic", N, &cd)?;
+        let actor = Layers::read(&self.actor_vm, "actor", N, &ad)?;
+        let reg = self.cfg.actor_reg as f32;
+        let (mut q_mu_sum, mut pre_sq) = (0f64, 0f64);
+        let mut joint = cur_in.clone();
+        let mut grads = Vec::with_capacity(N);
+        let slot = |r: usize, i: usize, k: usize| r * ci + jo + i * ACT_DIM + k;
+        for i in 0..N {
+            let a = forward(&actor, i, obs_of(&b.obs, i), bs);
+            let pre = a.output();
+            for r in 0..bs {
+                for k in 0..ACT_DIM {
+                    joint[slot(r, i, k)] = pre[r * ACT_DIM + k].tanh();
+                }
+            }
+            let q = forward(&critic, i, rows(&joint, ci), bs);
+            q_mu_sum += q.output().iter().map(|&v| v as f64).sum::<f64>();
+            let d_q = vec![-1.0 / bs as f32; bs];
+            let (_, d_in) = backward(&critic, rows(&joint, ci), &q, &d_q, false, true);
+            let d_in = d_in.expect("the input gradient was asked for");
+            let mut d_pre = vec![0f32; bs * ACT_DIM];
+            for r in 0..bs {
+                for k in 0..ACT_DIM {
+                    let p = pre[r * ACT_DIM + k];
+                    let th = p.tanh();
+                    // Through tanh, plus the pre-tanh penalty reg * mean(pre^2) (times N).
+                    d_pre[r * ACT_DIM + k] =
+                        d_in[slot(r, i, k)] * (1.0 - th * th) + reg * p / bs as f32;
+                    pre_sq += (p * p) as f64;
+                    joint[slot(r, i, k)] = cur_in[slot(r, i, k)];
+                }
+            }
+            let (g, _) = backward(&actor, obs_of(&b.obs, i), &a, &d_pre, true, false);
+            grads.push(g.expect("parameter gradients were asked for"));
+        }
+        let mut store = GradStore::default();
+        store_grads(&mut store, &self.actor_vm, "actor", &ad, &grads)?;
+        let actor_grad = grad_norm(&store, &self.actor_vars)?;
+        clip_grad_norm(&mut store, &self.actor_vars, self.cfg.grad_clip)?;
+        self.actor_opt.step(&store)?;
+
+        // 3. Eq. 9.
+        soft_update(&self.actor_vm, &self.target_actor_vm, self.cfg.tau)?;
+        soft_update(&self.critic_vm, &self.target_critic_vm, self.cfg.tau)?;
+        let n_b = (N * bs) as f64;
+        Ok(Losses {
+            critic: critic_loss / N as f64,
+            actor: -q_mu_sum / n_b + self.cfg.actor_reg * pre_sq / (n_b * ACT_DIM as f64),
+            q_mean: q_sum / n_b,
+            reward_abs: b.rew.iter().map(|r| r.abs() as f64).sum::<f64>() / b.rew.len() as f64,
+            critic_grad,
+            actor_grad,
+        })
+    }
+}

@@ -1,0 +1,173 @@
+//! The hand-written MLP passes and update round (`train.engine = fast`) against the candle
+//! path: forward values, gradients by candle's autograd, and whole update rounds. Runs natively
+//! and under `wasm-pack test --node`.
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+use candle_core::{DType, Device, Tensor};
+use candle_nn::{VarBuilder, VarMap};
+use maddpg_e::config::TrainConfig;
+use maddpg_e::fastmlp::{backward, forward, Layers, View};
+use maddpg_e::maddpg::Maddpg;
+use maddpg_e::nets::{init_mlp, BatchedMlp};
+use maddpg_e::replay::{Batch, Replay, Transition};
+use maddpg_e::rng::Rng;
+
+const OBS: usize = 3 * 18;
+
+/// Seeded random transitions with rewards in [-1, 1] and every fourth one terminal.
+fn batch(size: usize, seed: u64) -> Batch {
+    let mut rng = Rng::new(seed);
+    let mut rb = Replay::new(size);
+    let (mut o, mut a, mut n, mut r) = (vec![0f32; OBS], vec![0f32; 6], vec![0f32; OBS], [0f32; 3]);
+    for k in 0..size {
+        rng.fill_uniform(&mut o, 1.0);
+        rng.fill_uniform(&mut a, 1.0);
+        rng.fill_uniform(&mut n, 1.0);
+        rng.fill_uniform(&mut r, 1.0);
+        rb.push(&Transition {
+            obs: &o,
+            act: &a,
+            rew: &r,
+            next_obs: &n,
+            terminated: k % 4 == 0,
+        });
+    }
+    rb.sample(size, &mut rng)
+}
+
+fn close(a: f64, b: f64, tol: f64, what: &str) {
+    assert!(
+        (a - b).abs() <= tol * (1.0 + b.abs()),
+        "{what}: fast {a} vs candle {b}"
+    );
+}
+
+#[test]
+fn forward_and_gradients_equal_candles_on_a_random_network() {
+    // Three chasers' 7 -> 16 -> 16 -> 3 nets on 33 random rows; loss = sum(out * c).
+    let dims = [7, 16, 16, 3];
+    let vm = VarMap::new();
+    init_mlp(&vm, "net", 3, &dims, &mut Rng::new(4)).unwrap();
+    let vb = VarBuilder::from_varmap(&vm, DType::F32, &Device::Cpu);
+    let net = BatchedMlp::new(vb.pp("net"), 3, &dims).unwrap();
+    let rows = 33;
+    let mut x = vec![0f32; 3 * rows * 7];
+    let mut c = vec![0f32; 3 * rows * 3];
+    let mut rng = Rng::new(5);
+    rng.fill_uniform(&mut x, 2.0);
+    rng.fill_uniform(&mut c, 1.0);
+    let xt = Tensor::from_vec(x.clone(), (3, rows, 7), &Device::Cpu).unwrap();
+    let xv = candle_core::Var::from_tensor(&xt).unwrap();
+    let out = net.forward(xv.as_tensor()).unwrap();
+    let ct = Tensor::from_vec(c.clone(), (3, rows, 3), &Device::Cpu).unwrap();
+    let grads = (&out * &ct).unwrap().sum_all().unwrap().backward().unwrap();
+    let want_out: Vec<f32> = out.flatten_all().unwrap().to_vec1().unwrap();
+    let layers = Layers::read(&vm, "net", 3, &dims).unwrap();
+    for i in 0..3 {
+        let view = View {
+            data: &x,
+            offset: i * rows * 7,
+            stride: 7,
+        };
+        let t = forward(&layers, i, view, rows);
+        for (k, v) in t.output().iter().enumerate() {
+            close(*v as f64, want_out[i * rows * 3 + k] as f64, 1e-5, "output");
+        }
+        let (g, d_in) = backward(
+            &layers,
+            view,
+            &t,
+            &c[i * rows * 3..(i + 1) * rows * 3],
+            true,
+            true,
+        );
+        let g = g.unwrap();
+        for k in 0..3 {
+            for (name, mine, size) in [
+                ("weight", &g.w[k], dims[k] * dims[k + 1]),
+                ("bias", &g.b[k], dims[k + 1]),
+            ] {
+                let var = vm.data().lock().unwrap()[&format!("net.l{k}.{name}")].clone();
+                let want: Vec<f32> = grads
+                    .get(var.as_tensor())
+                    .unwrap()
+                    .flatten_all()
+                    .unwrap()
+                    .to_vec1()
+                    .unwrap();
+                for (a, b) in mine.iter().zip(&want[i * size..(i + 1) * size]) {
+                    close(*a as f64, *b as f64, 1e-5, name);
+                }
+            }
+        }
+        let want_in: Vec<f32> = grads
+            .get(xv.as_tensor())
+            .unwrap()
+            .flatten_all()
+            .unwrap()
+            .to_vec1()
+            .unwrap();
+        for (a, b) in d_in
+            .unwrap()
+            .iter()
+            .zip(&want_in[i * rows * 7..(i + 1) * rows * 7])
+        {
+            close(*a as f64, *b as f64, 1e-5, "input gradient");
+        }
+    }
+}
+
+#[test]
+fn update_rounds_equal_candles() {
+    // Two learners from the same seed, five rounds on the same batches: losses, diagnostics and
+    // every parameter (targets and Adam's moments included) agree to float rounding. The learning
+    // rate is small so that Adam's first steps (of size lr whatever the gradient) cannot turn a
+    // rounding difference in a near-zero gradient into a visible one.
+    let cfg = TrainConfig {
+        actor_lr: 1e-6,
+        critic_lr: 1e-6,
+        ..TrainConfig::default()
+    };
+    let mut slow = Maddpg::new(&cfg, &mut Rng::new(9)).unwrap();
+    let mut fast = Maddpg::new(&cfg, &mut Rng::new(9)).unwrap();
+    for round in 0..5 {
+        let b = batch(97, 20 + round);
+        let (l1, l2) = (slow.update(&b).unwrap(), fast.update_fast(&b).unwrap());
+        close(l2.critic, l1.critic, 1e-5, "critic loss");
+        close(l2.actor, l1.actor, 1e-5, "actor loss");
+        close(l2.q_mean, l1.q_mean, 1e-5, "q mean");
+        close(l2.reward_abs, l1.reward_abs, 1e-6, "reward scale");
+        close(l2.critic_grad, l1.critic_grad, 1e-4, "critic gradient norm");
+        close(l2.actor_grad, l1.actor_grad, 1e-4, "actor gradient norm");
+    }
+    for ((name, a), (_, b)) in fast.named_vars().iter().zip(slow.named_vars()) {
+        let a: Vec<f32> = a.as_tensor().flatten_all().unwrap().to_vec1().unwrap();
+        let b: Vec<f32> = b.as_tensor().flatten_all().unwrap().to_vec1().unwrap();
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x - y).abs() < 1e-6, "{name}: {x} vs {y}");
+        }
+    }
+    for (a, b) in fast
+        .actor_opt
+        .moments()
+        .iter()
+        .chain(&fast.critic_opt.moments())
+        .zip(
+            slow.actor_opt
+                .moments()
+                .iter()
+                .chain(&slow.critic_opt.moments()),
+        )
+    {
+        let a: Vec<f32> = a.flatten_all().unwrap().to_vec1().unwrap();
+        let b: Vec<f32> = b.flatten_all().unwrap().to_vec1().unwrap();
+        for (x, y) in a.iter().zip(&b) {
+            assert!(
+                (x - y).abs() <= 1e-4 * (y.abs() + 1e-6),
+                "moment: {x} vs {y}"
+            );
+        }
+    }
+}

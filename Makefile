@@ -122,6 +122,7 @@ reference:
 
 # The training benchmark, native and wasm under Node, the same workload (src/experiments/bench.rs):
 # target/bench/native.json and target/bench/wasm-node.json, then the wasm/native ratios.
+BENCH_PYTHON ?= python3
 BENCH_SCALE ?= 1
 bench: tools-rust
 	cargo build --release --quiet --bin maddpg-e
@@ -134,6 +135,14 @@ bench: tools-rust
 	  "| rounds 1024", r(w["update_rounds_per_s"]["1024"], n["update_rounds_per_s"]["1024"]), \
 	  "| rounds 256", r(w["update_rounds_per_s"]["256"], n["update_rounds_per_s"]["256"]), \
 	  "| act", r(n["act_us"], w["act_us"]), "| episode", r(n["episode_ms"], w["episode_ms"]))'
+	@if $(BENCH_PYTHON) -c 'import torch' 2>/dev/null; then \
+	  $(BENCH_PYTHON) bench/torch_update.py $(BENCH_SCALE) target/bench/torch.json && \
+	  python3 -c 'import json; t = json.load(open("target/bench/torch.json")); \
+	    r = lambda f: " | ".join("%s %.2fx" % (k, f(k)) for k in ("1024", "256")); \
+	    [print(name + "/PyTorch rounds:", r(lambda k: j["update_rounds_per_s"][k] / t["update_rounds_per_s"][k]), \
+	      "| act %.2fx" % (t["act_us"] / j["act_us"])) \
+	     for name, j in (("native", json.load(open("target/bench/native.json"))), ("wasm", json.load(open("target/bench/wasm-node.json"))))]'; \
+	else echo "PyTorch side skipped: $(BENCH_PYTHON) cannot import torch (pip install -r bench/requirements-torch.txt, or BENCH_PYTHON=...)"; fi
 
 bench-update:
 	cargo build --release --quiet --bin maddpg-e

@@ -160,7 +160,19 @@ pub fn forward(l: &Layers, chaser: usize, x: View, rows: usize) -> Trace {
     for k in 0..=last {
         let (din, dout) = (l.dims[k], l.dims[k + 1]);
         let mut z = vec![0f32; rows * dout];
-        {
+        if rows == 1 {
+            // One row (acting): a plain loop beats the kernel's set-up for a vector.
+            let a = match k {
+                0 => &x.data[x.offset..x.offset + din],
+                _ => &outs[k - 1][..],
+            };
+            let w = l.weight(k, chaser);
+            for (xi, wrow) in a.iter().zip(w.chunks_exact(dout)) {
+                for (zj, wij) in z.iter_mut().zip(wrow) {
+                    *zj += xi * wij;
+                }
+            }
+        } else {
             let (a, ars) = match k {
                 0 => (&x.data[x.offset..], x.stride),
                 _ => (&outs[k - 1][..], din),

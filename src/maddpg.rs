@@ -19,6 +19,7 @@ use crate::adam::Adam;
 
 use crate::config::{Engine, TrainConfig};
 use crate::error::Result;
+use crate::fastmlp::{forward, Layers, View};
 use crate::nets::{clip_grad_norm, init_mlp, soft_update, sorted_vars, BatchedMlp};
 use crate::obs::OBS_DIM;
 use crate::replay::{Batch, ACT_DIM};
@@ -79,6 +80,9 @@ pub struct Maddpg {
     /// `[N, 1, N * 2]`: 1 on chaser i's action slots in row i (whose action the actor supplies).
     own_slots: Tensor,
     other_slots: Tensor,
+    /// The actors' parameters as plain f32 for the fast engine's [`Maddpg::act`], read on first
+    /// use and dropped whenever the actors change.
+    actor_cache: std::cell::RefCell<Option<Layers>>,
 }
 
 /// Widths of an actor.
@@ -149,13 +153,43 @@ impl Maddpg {
             target_critic_vm,
             own_slots,
             other_slots,
+            actor_cache: Default::default(),
         })
     }
 
-    /// Every chaser's deterministic action `tanh(mu_i(o_i))` for one step (`obs`: `N * OBS`).
+    /// Every chaser's deterministic action `tanh(mu_i(o_i))` for one step (`obs`: `N * OBS`),
+    /// on the engine `train.engine` names.
     pub fn act(&self, obs: &[f32]) -> Result<Vec<f32>> {
-        let x = Tensor::from_slice(obs, (N, 1, OBS_DIM), &Device::Cpu)?;
-        Ok(self.actor.forward(&x)?.tanh()?.flatten_all()?.to_vec1()?)
+        if self.cfg.engine == Engine::Candle {
+            let x = Tensor::from_slice(obs, (N, 1, OBS_DIM), &Device::Cpu)?;
+            return Ok(self.actor.forward(&x)?.tanh()?.flatten_all()?.to_vec1()?);
+        }
+        let mut cache = self.actor_cache.borrow_mut();
+        if cache.is_none() {
+            *cache = Some(Layers::read(
+                &self.actor_vm,
+                "actor",
+                N,
+                &actor_dims(self.cfg.hidden),
+            )?);
+        }
+        let layers = cache.as_ref().expect("filled above");
+        let mut out = Vec::with_capacity(N * ACT_DIM);
+        for i in 0..N {
+            let x = View {
+                data: obs,
+                offset: i * OBS_DIM,
+                stride: OBS_DIM,
+            };
+            out.extend(forward(layers, i, x, 1).output().iter().map(|v| v.tanh()));
+        }
+        Ok(out)
+    }
+
+    /// Forgets the actors' parameters that [`Maddpg::act`] keeps between calls; call it after
+    /// changing the actors' variables from outside (loading a checkpoint). Updates do it.
+    pub fn actors_changed(&self) {
+        *self.actor_cache.borrow_mut() = None;
     }
 
     /// Changes the learning rates from the next update on.
@@ -174,6 +208,7 @@ impl Maddpg {
 
     /// One update round on candle: every critic, every actor, then the targets.
     pub fn update(&mut self, b: &Batch) -> Result<Losses> {
+        self.actors_changed();
         let dev = &Device::Cpu;
         let bs = b.size;
         let obs = Tensor::from_slice(&b.obs, (bs, N * OBS_DIM), dev)?;

@@ -501,6 +501,7 @@ impl Trainer {
         let snap = crate::snapshot::from_bytes(bytes)?;
         let mut tr = Trainer::new(snap.cfg.clone())?;
         crate::checkpoint::copy_tensors(&snap.tensors, &tr.named_vars())?;
+        tr.agents.actors_changed();
         let st = &snap.state;
         let step_of = |name: &str| {
             st.opt_steps
@@ -531,6 +532,9 @@ impl Trainer {
     /// Loads weights saved by [`Trainer::save_checkpoint`] of a same-shaped model; on any
     /// mismatch or corruption returns an error and changes nothing.
     pub fn load_checkpoint(&mut self, bytes: &[u8]) -> Result<()> {
-        crate::checkpoint::load_into(bytes, &self.named_vars()).map(|_| ())
+        let loaded = crate::checkpoint::load_into(bytes, &self.named_vars()).map(|_| ());
+        // Even a refused checkpoint may have been read in part: never act on stale weights.
+        self.agents.actors_changed();
+        loaded
     }
 }

@@ -63,6 +63,7 @@ fn store_grads(
 impl Maddpg {
     /// One update round, as [`Maddpg::update`], on the hand-written passes.
     pub fn update_fast(&mut self, b: &Batch) -> Result<Losses> {
+        self.actors_changed();
         let bs = b.size;
         let (jo, ja) = (N * OBS_DIM, N * ACT_DIM);
         let ci = jo + ja; // a critic's input: every observation, then every action

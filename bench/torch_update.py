@@ -21,6 +21,14 @@ N, OBS, ACT = 3, 18, 2
 GAMMA, TAU, LR, CLIP, REG = 0.98, 0.01, 0.01, 0.5, 1e-3
 
 
+def clip_each(params):
+    """Each variable's gradient scaled down to norm CLIP where larger (openai/maddpg)."""
+    grads = [p.grad for p in params]
+    norms = torch._foreach_norm(grads)
+    scales = [torch.clamp(CLIP / (n + 1e-12), max=1.0) for n in norms]
+    torch._foreach_mul_(grads, scales)
+
+
 def mlp(dims):
     layers = []
     for k in range(len(dims) - 1):
@@ -38,8 +46,14 @@ class Learners:
         self.t_critics = [mlp([N * (OBS + ACT), 64, 64, 1]) for _ in range(N)]
         for t, s in zip(self.t_actors + self.t_critics, self.actors + self.critics):
             t.load_state_dict(s.state_dict())
-        self.a_opt = [torch.optim.Adam(a.parameters(), lr=LR) for a in self.actors]
-        self.c_opt = [torch.optim.Adam(c.parameters(), lr=LR) for c in self.critics]
+        # One optimizer per kind over every chaser's parameters (the same arithmetic as one per
+        # chaser), with PyTorch's multi-tensor (foreach) kernels: the fastest eager set-up found.
+        self.a_params = [p for a in self.actors for p in a.parameters()]
+        self.c_params = [p for c in self.critics for p in c.parameters()]
+        self.a_opt = torch.optim.Adam(self.a_params, lr=LR, foreach=True)
+        self.c_opt = torch.optim.Adam(self.c_params, lr=LR, foreach=True)
+        self.targets = [p for t in self.t_actors + self.t_critics for p in t.parameters()]
+        self.sources = [p for s in self.actors + self.critics for p in s.parameters()]
 
     def update(self, obs, act, rew, nxt, done):
         # obs, nxt: [B, N, OBS]; act: [B, N, ACT]; rew: [B, N]; done: [B]
@@ -47,32 +61,32 @@ class Learners:
         flat_obs, flat_nxt, flat_act = obs.reshape(b, -1), nxt.reshape(b, -1), act.reshape(b, -1)
         with torch.no_grad():
             nxt_act = torch.cat([torch.tanh(self.t_actors[i](nxt[:, i])) for i in range(N)], 1)
+        cur_in = torch.cat([flat_obs, flat_act], 1)
+        nxt_in = torch.cat([flat_nxt, nxt_act], 1)
+        loss = 0.0
         for i in range(N):
             with torch.no_grad():
-                q_next = self.t_critics[i](torch.cat([flat_nxt, nxt_act], 1)).squeeze(1)
+                q_next = self.t_critics[i](nxt_in).squeeze(1)
                 y = rew[:, i] + GAMMA * (1.0 - done) * q_next
-            q = self.critics[i](torch.cat([flat_obs, flat_act], 1)).squeeze(1)
-            loss = ((q - y) ** 2).mean()
-            self.c_opt[i].zero_grad()
-            loss.backward()
-            for p in self.critics[i].parameters():
-                torch.nn.utils.clip_grad_norm_([p], CLIP)
-            self.c_opt[i].step()
+            q = self.critics[i](cur_in).squeeze(1)
+            loss = loss + ((q - y) ** 2).mean()
+        self.c_opt.zero_grad(set_to_none=True)
+        loss.backward()
+        clip_each(self.c_params)
+        self.c_opt.step()
+        loss = 0.0
         for i in range(N):
             pre = self.actors[i](obs[:, i])
             joint = act.clone()
             joint[:, i] = torch.tanh(pre)
             q = self.critics[i](torch.cat([flat_obs, joint.reshape(b, -1)], 1))
-            loss = -q.mean() + REG * (pre ** 2).mean()
-            self.a_opt[i].zero_grad()
-            loss.backward()
-            for p in self.actors[i].parameters():
-                torch.nn.utils.clip_grad_norm_([p], CLIP)
-            self.a_opt[i].step()
+            loss = loss - q.mean() + REG * (pre ** 2).mean()
+        self.a_opt.zero_grad(set_to_none=True)
+        loss.backward()
+        clip_each(self.a_params)
+        self.a_opt.step()
         with torch.no_grad():
-            for t, s in zip(self.t_actors + self.t_critics, self.actors + self.critics):
-                for tp, sp in zip(t.parameters(), s.parameters()):
-                    tp.mul_(1 - TAU).add_(sp, alpha=TAU)
+            torch._foreach_lerp_(self.targets, self.sources, TAU)  # eq. 9
 
     def act(self, obs):
         with torch.no_grad():

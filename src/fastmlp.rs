@@ -10,11 +10,12 @@
 //! values, gradients and a whole update round against the candle path.
 //!
 //! ```
-//! use maddpg_e::fastmlp::{forward, Layers, View};
+//! use maddpg_e::fastmlp::{forward, Layers, Scratch, View};
 //! // One layer 2 -> 1 for one chaser: y = 3 x0 - x1 + 0.5.
 //! let layers = Layers { dims: vec![2, 1], w: vec![vec![3.0, -1.0]], b: vec![vec![0.5]], n: 1 };
 //! let x = [1.0f32, 2.0, 0.0, 1.0];
-//! let trace = forward(&layers, 0, View { data: &x, offset: 0, stride: 2 }, 2);
+//! let mut scratch = Scratch::default();
+//! let trace = forward(&layers, 0, View { data: &x, offset: 0, stride: 2 }, 2, &mut scratch);
 //! assert_eq!(trace.output(), &[1.5, -0.5]);
 //! ```
 
@@ -67,6 +68,54 @@ impl Layers {
     fn bias(&self, k: usize, chaser: usize) -> &[f32] {
         let out = self.dims[k + 1];
         &self.b[k][chaser * out..(chaser + 1) * out]
+    }
+}
+
+/// Buffers handed out and taken back, so that an update round allocates nothing once warm
+/// (fresh 256 KiB buffers cost page faults: 20 % of a batch-1024 round natively).
+#[derive(Debug, Default)]
+pub struct Scratch {
+    free: Vec<Vec<f32>>,
+}
+
+impl Scratch {
+    /// A buffer of `len` zeros.
+    pub fn take(&mut self, len: usize) -> Vec<f32> {
+        let mut v = self.free.pop().unwrap_or_default();
+        v.clear();
+        v.resize(len, 0.0);
+        v
+    }
+
+    /// A buffer of `len` floats left as they were (stale values), for outputs that are written
+    /// whole (a matmul that does not read its destination, a copy): no pass to zero it.
+    pub fn take_any(&mut self, len: usize) -> Vec<f32> {
+        let mut v = self.free.pop().unwrap_or_default();
+        if v.len() >= len {
+            v.truncate(len);
+        } else {
+            v.resize(len, 0.0);
+        }
+        v
+    }
+
+    /// Takes a buffer back.
+    pub fn give(&mut self, v: Vec<f32>) {
+        self.free.push(v);
+    }
+
+    /// Takes back a forward pass's buffers.
+    pub fn recycle(&mut self, t: Trace) {
+        for o in t.outs {
+            self.give(o);
+        }
+    }
+
+    /// Takes back a backward pass's gradients.
+    pub fn recycle_grads(&mut self, g: Grads) {
+        for v in g.w.into_iter().chain(g.b) {
+            self.give(v);
+        }
     }
 }
 
@@ -154,12 +203,16 @@ fn matmul(
 }
 
 /// Chaser `chaser`'s forward pass on `rows` input rows.
-pub fn forward(l: &Layers, chaser: usize, x: View, rows: usize) -> Trace {
+pub fn forward(l: &Layers, chaser: usize, x: View, rows: usize, s: &mut Scratch) -> Trace {
     let last = l.dims.len() - 2;
     let mut outs: Vec<Vec<f32>> = Vec::with_capacity(last + 1);
     for k in 0..=last {
         let (din, dout) = (l.dims[k], l.dims[k + 1]);
-        let mut z = vec![0f32; rows * dout];
+        let mut z = if rows == 1 {
+            s.take(dout) // accumulated below
+        } else {
+            s.take_any(rows * dout) // written whole by the matmul
+        };
         if rows == 1 {
             // One row (acting): a plain loop beats the kernel's set-up for a vector.
             let a = match k {
@@ -212,12 +265,14 @@ pub fn backward(
     d_out: &[f32],
     want_params: bool,
     want_input: bool,
+    s: &mut Scratch,
 ) -> (Option<Grads>, Option<Vec<f32>>) {
     let rows = t.rows;
     let nl = l.dims.len() - 1;
     let mut gw = vec![Vec::new(); nl];
     let mut gb = vec![Vec::new(); nl];
-    let mut dz = d_out.to_vec();
+    let mut dz = s.take_any(d_out.len());
+    dz.copy_from_slice(d_out);
     let mut d_input = None;
     for k in (0..nl).rev() {
         let (din, dout) = (l.dims[k], l.dims[k + 1]);
@@ -227,7 +282,7 @@ pub fn backward(
         };
         if want_params {
             // dW = A^T dZ: A^T(i, j) = A(j, i).
-            let mut w = vec![0f32; din * dout];
+            let mut w = s.take_any(din * dout);
             matmul(
                 (din, dout, rows),
                 &mut w,
@@ -235,10 +290,10 @@ pub fn backward(
                 (a, 1, ars),
                 (&dz, dout, 1),
             );
-            let mut b = vec![0f32; dout];
+            let mut b = s.take(dout);
             for row in dz.chunks_exact(dout) {
-                for (s, v) in b.iter_mut().zip(row) {
-                    *s += v;
+                for (sum, v) in b.iter_mut().zip(row) {
+                    *sum += v;
                 }
             }
             gw[k] = w;
@@ -248,7 +303,7 @@ pub fn backward(
             break;
         }
         // dA = dZ W^T, then through the previous layer's ReLU (its output is > 0 where open).
-        let mut da = vec![0f32; rows * din];
+        let mut da = s.take_any(rows * din);
         matmul(
             (rows, din, dout),
             &mut da,
@@ -263,8 +318,9 @@ pub fn backward(
         for (g, a) in da.iter_mut().zip(&t.outs[k - 1]) {
             *g = if *a > 0.0 { *g } else { 0.0 };
         }
-        dz = da;
+        s.give(std::mem::replace(&mut dz, da));
     }
+    s.give(dz);
     let grads = want_params.then_some(Grads { w: gw, b: gb });
     (grads, d_input)
 }

@@ -19,7 +19,7 @@ use crate::adam::Adam;
 
 use crate::config::{Engine, TrainConfig};
 use crate::error::Result;
-use crate::fastmlp::{forward, Layers, View};
+use crate::fastmlp::{forward, Layers, Scratch, View};
 use crate::nets::{clip_grad_norm, init_mlp, soft_update, sorted_vars, BatchedMlp};
 use crate::obs::OBS_DIM;
 use crate::replay::{Batch, ACT_DIM};
@@ -83,6 +83,8 @@ pub struct Maddpg {
     /// The actors' parameters as plain f32 for the fast engine's [`Maddpg::act`], read on first
     /// use and dropped whenever the actors change.
     actor_cache: std::cell::RefCell<Option<Layers>>,
+    /// The fast engine's buffers, kept between update rounds.
+    scratch: Scratch,
 }
 
 /// Widths of an actor.
@@ -154,6 +156,7 @@ impl Maddpg {
             own_slots,
             other_slots,
             actor_cache: Default::default(),
+            scratch: Scratch::default(),
         })
     }
 
@@ -181,7 +184,8 @@ impl Maddpg {
                 offset: i * OBS_DIM,
                 stride: OBS_DIM,
             };
-            out.extend(forward(layers, i, x, 1).output().iter().map(|v| v.tanh()));
+            let t = forward(layers, i, x, 1, &mut Scratch::default());
+            out.extend(t.output().iter().map(|v| v.tanh()));
         }
         Ok(out)
     }

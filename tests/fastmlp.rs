@@ -8,7 +8,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 use candle_core::{DType, Device, Tensor};
 use candle_nn::{VarBuilder, VarMap};
 use maddpg_e::config::TrainConfig;
-use maddpg_e::fastmlp::{backward, forward, Layers, View};
+use maddpg_e::fastmlp::{backward, forward, Layers, Scratch, View};
 use maddpg_e::maddpg::Maddpg;
 use maddpg_e::nets::{init_mlp, BatchedMlp};
 use maddpg_e::replay::{Batch, Replay, Transition};
@@ -71,7 +71,7 @@ fn forward_and_gradients_equal_candles_on_a_random_network() {
             offset: i * rows * 7,
             stride: 7,
         };
-        let t = forward(&layers, i, view, rows);
+        let t = forward(&layers, i, view, rows, &mut Scratch::default());
         for (k, v) in t.output().iter().enumerate() {
             close(*v as f64, want_out[i * rows * 3 + k] as f64, 1e-5, "output");
         }
@@ -82,6 +82,7 @@ fn forward_and_gradients_equal_candles_on_a_random_network() {
             &c[i * rows * 3..(i + 1) * rows * 3],
             true,
             true,
+            &mut Scratch::default(),
         );
         let g = g.unwrap();
         for k in 0..3 {

@@ -69,32 +69,35 @@ impl Maddpg {
         let ci = jo + ja; // a critic's input: every observation, then every action
         let (ad, cd) = (actor_dims(self.cfg.hidden), critic_dims(self.cfg.hidden));
         let gamma = self.cfg.gamma as f32;
+        // Buffers from the last round; a round that fails part-way just starts a new set.
+        let mut s = std::mem::take(&mut self.scratch);
 
         // 1. Critic, eq. 8, with the target actors' actions computed once for all critics.
         let t_actor = Layers::read(&self.target_actor_vm, "actor", N, &ad)?;
         let t_critic = Layers::read(&self.target_critic_vm, "critic", N, &cd)?;
-        let mut next_in = vec![0f32; bs * ci];
-        let mut cur_in = vec![0f32; bs * ci];
+        let mut next_in = s.take_any(bs * ci); // written whole below
+        let mut cur_in = s.take_any(bs * ci);
         for r in 0..bs {
             next_in[r * ci..r * ci + jo].copy_from_slice(&b.next_obs[r * jo..(r + 1) * jo]);
             cur_in[r * ci..r * ci + jo].copy_from_slice(&b.obs[r * jo..(r + 1) * jo]);
             cur_in[r * ci + jo..(r + 1) * ci].copy_from_slice(&b.act[r * ja..(r + 1) * ja]);
         }
         for i in 0..N {
-            let t = forward(&t_actor, i, obs_of(&b.next_obs, i), bs);
+            let t = forward(&t_actor, i, obs_of(&b.next_obs, i), bs, &mut s);
             for (r, a) in t.output().chunks_exact(ACT_DIM).enumerate() {
                 for (k, v) in a.iter().enumerate() {
                     next_in[r * ci + jo + i * ACT_DIM + k] = v.tanh();
                 }
             }
+            s.recycle(t);
         }
         let critic = Layers::read(&self.critic_vm, "critic", N, &cd)?;
         let (mut critic_loss, mut q_sum) = (0f64, 0f64);
         let mut grads = Vec::with_capacity(N);
         for i in 0..N {
-            let q_next = forward(&t_critic, i, rows(&next_in, ci), bs);
-            let q = forward(&critic, i, rows(&cur_in, ci), bs);
-            let mut d_q = vec![0f32; bs];
+            let q_next = forward(&t_critic, i, rows(&next_in, ci), bs, &mut s);
+            let q = forward(&critic, i, rows(&cur_in, ci), bs, &mut s);
+            let mut d_q = s.take_any(bs);
             let mut loss = 0f64;
             for (r, d) in d_q.iter_mut().enumerate() {
                 // y = R + gamma (1 - terminated) Q'; truncation is not masked.
@@ -106,11 +109,18 @@ impl Maddpg {
                 *d = 2.0 * e / bs as f32;
             }
             critic_loss += loss / bs as f64;
-            let (g, _) = backward(&critic, rows(&cur_in, ci), &q, &d_q, true, false);
+            let (g, _) = backward(&critic, rows(&cur_in, ci), &q, &d_q, true, false, &mut s);
             grads.push(g.expect("parameter gradients were asked for"));
+            s.recycle(q_next);
+            s.recycle(q);
+            s.give(d_q);
         }
+        s.give(next_in);
         let mut store = GradStore::default();
         store_grads(&mut store, &self.critic_vm, "critic", &cd, &grads)?;
+        for g in grads {
+            s.recycle_grads(g);
+        }
         let critic_grad = grad_norm(&store, &self.critic_vars)?;
         clip_grad_norm(&mut store, &self.critic_vars, self.cfg.grad_clip)?;
         self.critic_opt.step(&store)?;
@@ -120,23 +130,27 @@ impl Maddpg {
         let actor = Layers::read(&self.actor_vm, "actor", N, &ad)?;
         let reg = self.cfg.actor_reg as f32;
         let (mut q_mu_sum, mut pre_sq) = (0f64, 0f64);
-        let mut joint = cur_in.clone();
+        let mut joint = s.take_any(bs * ci);
+        joint.copy_from_slice(&cur_in);
         let mut grads = Vec::with_capacity(N);
         let slot = |r: usize, i: usize, k: usize| r * ci + jo + i * ACT_DIM + k;
         for i in 0..N {
-            let a = forward(&actor, i, obs_of(&b.obs, i), bs);
+            let a = forward(&actor, i, obs_of(&b.obs, i), bs, &mut s);
             let pre = a.output();
             for r in 0..bs {
                 for k in 0..ACT_DIM {
                     joint[slot(r, i, k)] = pre[r * ACT_DIM + k].tanh();
                 }
             }
-            let q = forward(&critic, i, rows(&joint, ci), bs);
+            let q = forward(&critic, i, rows(&joint, ci), bs, &mut s);
             q_mu_sum += q.output().iter().map(|&v| v as f64).sum::<f64>();
-            let d_q = vec![-1.0 / bs as f32; bs];
-            let (_, d_in) = backward(&critic, rows(&joint, ci), &q, &d_q, false, true);
+            let mut d_q = s.take_any(bs);
+            d_q.fill(-1.0 / bs as f32);
+            let (_, d_in) = backward(&critic, rows(&joint, ci), &q, &d_q, false, true, &mut s);
             let d_in = d_in.expect("the input gradient was asked for");
-            let mut d_pre = vec![0f32; bs * ACT_DIM];
+            s.recycle(q);
+            s.give(d_q);
+            let mut d_pre = s.take_any(bs * ACT_DIM); // every entry set below
             for r in 0..bs {
                 for k in 0..ACT_DIM {
                     let p = pre[r * ACT_DIM + k];
@@ -148,11 +162,20 @@ impl Maddpg {
                     joint[slot(r, i, k)] = cur_in[slot(r, i, k)];
                 }
             }
-            let (g, _) = backward(&actor, obs_of(&b.obs, i), &a, &d_pre, true, false);
+            let (g, _) = backward(&actor, obs_of(&b.obs, i), &a, &d_pre, true, false, &mut s);
             grads.push(g.expect("parameter gradients were asked for"));
+            s.recycle(a);
+            s.give(d_in);
+            s.give(d_pre);
         }
+        s.give(joint);
+        s.give(cur_in);
         let mut store = GradStore::default();
         store_grads(&mut store, &self.actor_vm, "actor", &ad, &grads)?;
+        for g in grads {
+            s.recycle_grads(g);
+        }
+        self.scratch = s;
         let actor_grad = grad_norm(&store, &self.actor_vars)?;
         clip_grad_norm(&mut store, &self.actor_vars, self.cfg.grad_clip)?;
         self.actor_opt.step(&store)?;

@@ -98,7 +98,7 @@ test-browser: tools-chromium dist
 # --- benchmarks ----------------------------------------------------------------------------
 bench-env: $(VENV)/.installed
 	@$(PY) tests/python/mpe2_bench.py 20000 | tee target/bench-mpe2.json
-	@cargo run --release --quiet --bin maddpg-e -- bench-env --steps 5000000 | tee target/bench-ours.json
+	@cargo run --release --quiet --bin maddpg-e -- bench --only env --steps 5000000 | tee target/bench-ours.json
 	@$(PY) -c 'import json; a = json.load(open("target/bench-mpe2.json"))["steps_per_second"]; b = json.load(open("target/bench-ours.json"))["steps_per_second"]; print("ratio: %.0fx MPE2" % (b / a))'
 
 # Issue 3's learning check: every algorithm on fixed1 with the browser preset, seeds 1-3, both
@@ -146,7 +146,7 @@ bench: tools-rust
 
 bench-update:
 	cargo build --release --quiet --bin maddpg-e
-	@for b in 1024 256; do RAYON_NUM_THREADS=1 target/release/maddpg-e bench-update --batch $$b --rounds 200; done
+	@for b in 1024 256; do RAYON_NUM_THREADS=1 target/release/maddpg-e bench --only update --batch $$b --rounds 200; done
 
 bench-browser: tools-chromium dist
 	node tests/browser/bench.mjs

@@ -553,3 +553,43 @@ fn bench_writes_every_key_as_json() {
     let r = cmd(&["bench", "--scale", "0"]).output().unwrap();
     assert!(String::from_utf8_lossy(&r.stderr).contains("--scale = 0 is outside (0, 100]"));
 }
+
+#[test]
+fn bench_runs_one_part_alone_on_either_engine() {
+    for engine in ["fast", "candle"] {
+        let out = ok(cmd(&[
+            "bench", "--only", "update", "--batch", "16", "--rounds", "2", "--engine", engine,
+        ])
+        .output()
+        .unwrap());
+        let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["engine"], engine);
+        assert!(v["rounds_per_second"].as_f64().unwrap() > 0.0);
+    }
+    let out = ok(cmd(&["bench", "--only", "env", "--steps", "1000"])
+        .output()
+        .unwrap());
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["steps"], 1000);
+    for (args, says) in [
+        (
+            &["bench", "--only", "nope"][..],
+            "--only = nope is not one of update, env",
+        ),
+        (
+            &["bench", "--only", "update", "--engine", "turbo"][..],
+            "train.engine: unknown variant `turbo`, expected `fast` or `candle`",
+        ),
+        (
+            &["bench", "--only", "update", "--batch", "0"][..],
+            "--batch = 0, --rounds = 200: both must be at least 1",
+        ),
+    ] {
+        let r = cmd(args).output().unwrap();
+        assert_eq!(r.status.code(), Some(1), "{args:?}");
+        assert!(
+            String::from_utf8_lossy(&r.stderr).contains(says),
+            "{args:?}"
+        );
+    }
+}

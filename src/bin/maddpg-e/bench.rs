@@ -1,4 +1,5 @@
-//! `bench-update` and `bench-env`: update rounds and environment steps per second.
+//! `bench --only update` and `bench --only env`: one part of the training benchmark alone, with
+//! its own knobs (the batch, the engine; the dynamics).
 
 use std::time::Instant;
 
@@ -11,9 +12,14 @@ use maddpg_e::Error;
 
 /// Update rounds per second at `batch`, on a buffer of random transitions (the training
 /// benchmark's part, `experiments/bench.rs`).
-pub fn bench_update(batch: usize, rounds: usize) -> Result<(), Error> {
+pub fn bench_update(batch: usize, rounds: usize, engine: &str) -> Result<(), Error> {
     use maddpg_e::experiments::bench::{random_replay, time_updates};
-    let cfg = Config::default();
+    let cfg = Config::default().set(&format!("train.engine={engine}"))?;
+    if batch == 0 || rounds == 0 {
+        return Err(Error::Input(format!(
+            "--batch = {batch}, --rounds = {rounds}: both must be at least 1"
+        )));
+    }
     let mut rng = Rng::new(1);
     let mut agents = maddpg_e::maddpg::Maddpg::new(&cfg.train, &mut rng)?;
     let rb = random_replay(&mut rng, 10_000);
@@ -21,7 +27,7 @@ pub fn bench_update(batch: usize, rounds: usize) -> Result<(), Error> {
     let clock = move || t0.elapsed().as_secs_f64();
     let secs = time_updates(&mut agents, &rb, batch, rounds, &mut rng, &clock)?;
     println!(
-        "{{\"batch\": {batch}, \"rounds\": {rounds}, \"seconds\": {secs:.3}, \"rounds_per_second\": {:.1}}}",
+        "{{\"batch\": {batch}, \"rounds\": {rounds}, \"engine\": \"{engine}\", \"seconds\": {secs:.3}, \"rounds_per_second\": {:.1}}}",
         rounds as f64 / secs
     );
     Ok(())

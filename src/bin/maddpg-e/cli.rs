@@ -124,22 +124,26 @@ enum Command {
         /// Also write the JSON to this file.
         #[arg(long)]
         out: Option<PathBuf>,
-    },
-    /// Measure update rounds per second (all critics, actors and target updates).
-    BenchUpdate {
+        /// One part alone, one JSON line: `update` (rounds/s at --batch over --rounds, on
+        /// --engine) or `env` (--steps environment steps of --dynamics, against MPE2's).
+        #[arg(long, value_name = "PART")]
+        only: Option<String>,
+        /// With --only update.
         #[arg(long, default_value_t = 1024)]
         batch: usize,
+        /// With --only update.
         #[arg(long, default_value_t = 200)]
         rounds: usize,
-    },
-    /// Measure environment steps per second (full step with rewards and observations).
-    BenchEnv {
-        /// Steps to time.
+        /// With --only update: fast or candle.
+        #[arg(long, default_value = "fast")]
+        engine: String,
+        /// With --only env: steps to time.
         #[arg(long, default_value_t = 2_000_000)]
         steps: u64,
-        /// paper or mpe.
+        /// With --only env: paper or mpe.
         #[arg(long, default_value = "paper")]
         dynamics: String,
+        /// With --only env.
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
@@ -252,11 +256,6 @@ fn run(cmd: Command) -> Result<i32, Error> {
             );
             Ok(0)
         }
-        Command::BenchEnv {
-            steps,
-            dynamics,
-            seed,
-        } => crate::bench::bench_env(steps, &dynamics, seed).map(|_| 0),
         Command::Train {
             algo,
             experiment,
@@ -391,7 +390,30 @@ fn run(cmd: Command) -> Result<i32, Error> {
             );
             Ok(0)
         }
-        Command::Bench { json, scale, out } => {
+        Command::Bench {
+            json,
+            scale,
+            out,
+            only,
+            batch,
+            rounds,
+            engine,
+            steps,
+            dynamics,
+            seed,
+        } => {
+            match only.as_deref() {
+                None => {}
+                Some("update") => {
+                    return crate::bench::bench_update(batch, rounds, &engine).map(|_| 0)
+                }
+                Some("env") => return crate::bench::bench_env(steps, &dynamics, seed).map(|_| 0),
+                Some(other) => {
+                    return Err(Error::Input(format!(
+                        "--only = {other} is not one of update, env"
+                    )))
+                }
+            }
             if !(scale.is_finite() && scale > 0.0 && scale <= 100.0) {
                 return Err(Error::Input(format!(
                     "--scale = {scale} is outside (0, 100]"
@@ -423,9 +445,6 @@ fn run(cmd: Command) -> Result<i32, Error> {
                 );
             }
             Ok(0)
-        }
-        Command::BenchUpdate { batch, rounds } => {
-            crate::bench::bench_update(batch, rounds).map(|_| 0)
         }
     }
 }

@@ -6,12 +6,13 @@
 //! bit for bit.
 
 use candle_core::backprop::GradStore;
-use candle_core::{Device, Tensor};
+use candle_core::{Device, Tensor, Var};
 use candle_nn::VarMap;
 
 use super::{actor_dims, critic_dims, grad_norm, Losses, Maddpg, N};
+use crate::adam::Adam;
 use crate::error::{Error, Result};
-use crate::fastmlp::{backward, forward, Grads, Layers, View};
+use crate::fastmlp::{backward, forward, Grads, Layers, Scratch, View};
 use crate::nets::{clip_grad_norm, soft_update};
 use crate::obs::OBS_DIM;
 use crate::replay::{Batch, ACT_DIM};
@@ -58,6 +59,26 @@ fn store_grads(
         store.insert(var(format!("{prefix}.l{k}.bias"))?.as_tensor(), bt);
     }
     Ok(())
+}
+
+/// One network kind's gradients into candle's `GradStore`, then the same norm, clipping and
+/// Adam step as the candle path; returns the norm before clipping.
+fn apply(
+    (vm, prefix, dims, vars): (&VarMap, &str, &[usize], &[Var]),
+    grads: Vec<Grads>,
+    clip: f64,
+    opt: &mut Adam,
+    s: &mut Scratch,
+) -> Result<f64> {
+    let mut store = GradStore::default();
+    store_grads(&mut store, vm, prefix, dims, &grads)?;
+    for g in grads {
+        s.recycle_grads(g);
+    }
+    let norm = grad_norm(&store, vars)?;
+    clip_grad_norm(&mut store, vars, clip)?;
+    opt.step(&store)?;
+    Ok(norm)
 }
 
 impl Maddpg {
@@ -116,14 +137,13 @@ impl Maddpg {
             s.give(d_q);
         }
         s.give(next_in);
-        let mut store = GradStore::default();
-        store_grads(&mut store, &self.critic_vm, "critic", &cd, &grads)?;
-        for g in grads {
-            s.recycle_grads(g);
-        }
-        let critic_grad = grad_norm(&store, &self.critic_vars)?;
-        clip_grad_norm(&mut store, &self.critic_vars, self.cfg.grad_clip)?;
-        self.critic_opt.step(&store)?;
+        let critic_grad = apply(
+            (&self.critic_vm, "critic", &cd, &self.critic_vars),
+            grads,
+            self.cfg.grad_clip,
+            &mut self.critic_opt,
+            &mut s,
+        )?;
 
         // 2. Actor, eq. 7, through the updated critics: chaser i's action slots take mu_i(o_i).
         let critic = Layers::read(&self.critic_vm, "critic", N, &cd)?;
@@ -170,15 +190,14 @@ impl Maddpg {
         }
         s.give(joint);
         s.give(cur_in);
-        let mut store = GradStore::default();
-        store_grads(&mut store, &self.actor_vm, "actor", &ad, &grads)?;
-        for g in grads {
-            s.recycle_grads(g);
-        }
+        let actor_grad = apply(
+            (&self.actor_vm, "actor", &ad, &self.actor_vars),
+            grads,
+            self.cfg.grad_clip,
+            &mut self.actor_opt,
+            &mut s,
+        )?;
         self.scratch = s;
-        let actor_grad = grad_norm(&store, &self.actor_vars)?;
-        clip_grad_norm(&mut store, &self.actor_vars, self.cfg.grad_clip)?;
-        self.actor_opt.step(&store)?;
 
         // 3. Eq. 9.
         soft_update(&self.actor_vm, &self.target_actor_vm, self.cfg.tau)?;

@@ -6,7 +6,10 @@ import fs from 'node:fs';
 import { serve, browser } from './harness.mjs';
 
 // SPEC section 5, written out here independently of the Rust constant it checks.
-const SPEC_COLUMNS = 'episode,algorithm,experiment,seed,return_total,return_ext,score,search_time,steps,collisions,K_joy,K_sad,K_fear,r_sad,H_change,H,E,C_raw,C,intrinsic_mean,critic_loss,actor_loss,icm_loss,noise_sigma';
+// SPEC 5's columns, then the learning diagnostics (closest approach, blocked steps, Q, reward
+// scale, gradient norms before clipping).
+const SPEC_COLUMNS = 'episode,algorithm,experiment,seed,return_total,return_ext,score,search_time,steps,collisions,K_joy,K_sad,K_fear,r_sad,H_change,H,E,C_raw,C,intrinsic_mean,critic_loss,actor_loss,icm_loss,noise_sigma'
+  + ',closest,blocked,q_mean,reward_abs,critic_grad,actor_grad';
 
 let server;
 let chrome;

@@ -46,6 +46,18 @@ pub struct Losses {
     pub actor_grad: f64,
 }
 
+impl std::ops::AddAssign for Losses {
+    /// Sums rounds' losses and diagnostics, field by field (the trainer averages them).
+    fn add_assign(&mut self, o: Losses) {
+        self.critic += o.critic;
+        self.actor += o.actor;
+        self.q_mean += o.q_mean;
+        self.reward_abs += o.reward_abs;
+        self.critic_grad += o.critic_grad;
+        self.actor_grad += o.actor_grad;
+    }
+}
+
 /// The norm of the gradients of `vars` in `grads`, per chaser (the first axis of each batched
 /// variable), averaged over chasers.
 fn grad_norm(grads: &candle_core::backprop::GradStore, vars: &[Var]) -> Result<f64> {
@@ -178,14 +190,16 @@ impl Maddpg {
         }
         let layers = cache.as_ref().expect("filled above");
         let mut out = Vec::with_capacity(N * ACT_DIM);
+        let mut s = Scratch::default(); // one set of buffers for the three chasers
         for i in 0..N {
             let x = View {
                 data: obs,
                 offset: i * OBS_DIM,
                 stride: OBS_DIM,
             };
-            let t = forward(layers, i, x, 1, &mut Scratch::default());
+            let t = forward(layers, i, x, 1, &mut s);
             out.extend(t.output().iter().map(|v| v.tanh()));
+            s.recycle(t);
         }
         Ok(out)
     }
@@ -238,7 +252,6 @@ impl Maddpg {
             .critic
             .forward(&Tensor::cat(&[&obs, &act], 1)?.unsqueeze(0)?)?;
         let q_mean = q.mean_all()?.to_scalar::<f32>()? as f64;
-        let reward_abs = b.rew.iter().map(|r| r.abs() as f64).sum::<f64>() / b.rew.len() as f64;
         let critic_loss = (q - y)?.sqr()?.mean_all()?;
         // Each critic has its own parameters: the sum of per-chaser means is N x the mean.
         let mut grads = (&critic_loss * N as f64)?.backward()?;
@@ -274,7 +287,7 @@ impl Maddpg {
             critic: critic_loss.to_scalar::<f32>()? as f64,
             actor: actor_loss.to_scalar::<f32>()? as f64,
             q_mean,
-            reward_abs,
+            reward_abs: b.mean_abs_reward(),
             critic_grad,
             actor_grad,
         })

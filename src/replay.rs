@@ -49,6 +49,14 @@ pub struct Batch {
     pub terminated: Vec<f32>,
 }
 
+impl Batch {
+    /// The mean |reward| over the batch and the chasers: the scale of the critics' targets
+    /// (eq. 13 scales r_e by C for MADDPG-E).
+    pub fn mean_abs_reward(&self) -> f64 {
+        self.rew.iter().map(|r| r.abs() as f64).sum::<f64>() / self.rew.len() as f64
+    }
+}
+
 /// The ring buffer.
 #[derive(Clone, Debug)]
 pub struct Replay {

@@ -333,8 +333,9 @@ impl Scenario {
             out.searched[i] = match self.cfg.task.criterion {
                 // eq. 15: no overlap with chasers or obstacles, and |D_i - D_t| <= R_i - R_t.
                 Criterion::Contain => {
-                    out.blocked[i] = d <= rc - rt && (hit_obstacle || crowded);
-                    !hit_obstacle && !crowded && d <= rc - rt
+                    let inside = d <= rc - rt;
+                    out.blocked[i] = inside && (hit_obstacle || crowded);
+                    inside && !out.blocked[i]
                 }
                 Criterion::Touch => d <= rc + rt,
             };

@@ -324,13 +324,7 @@ impl Trainer {
         if let Some(icm) = self.icm.as_mut() {
             self.sums.icm_loss += icm.update(&batch, self.cfg.train.grad_clip)?;
         }
-        let l = &mut self.sums.losses;
-        l.critic += losses.critic;
-        l.actor += losses.actor;
-        l.q_mean += losses.q_mean;
-        l.reward_abs += losses.reward_abs;
-        l.critic_grad += losses.critic_grad;
-        l.actor_grad += losses.actor_grad;
+        self.sums.losses += losses;
         self.sums.updates += 1;
         self.updates += 1;
         Ok(())

@@ -44,6 +44,17 @@ fn ok(out: Output) -> Output {
     out
 }
 
+/// Runs a command that must be refused with a one-line error containing `want`; returns the
+/// error text.
+fn refused(args: &[&str], want: &str) -> (Output, String) {
+    let r = cmd(args).output().unwrap();
+    assert!(!r.status.success(), "{args:?} succeeded");
+    let err = String::from_utf8_lossy(&r.stderr).into_owned();
+    assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
+    assert!(err.contains(want), "{args:?}: {err}");
+    (r, err)
+}
+
 fn train_args(out: &Path, episodes: &str, every: &str) -> Vec<String> {
     let mut v: Vec<String> = [
         "train",
@@ -446,11 +457,7 @@ fn bad_seeds_algos_and_sets_are_one_line_errors_naming_the_value() {
             "holds no finished run",
         ),
     ] {
-        let r = cmd(&args).output().unwrap();
-        assert!(!r.status.success(), "{args:?} succeeded");
-        let err = String::from_utf8_lossy(&r.stderr);
-        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
-        assert!(err.contains(want), "{args:?}: {err}");
+        let (_, err) = refused(&args, want);
         assert!(!err.contains("line 1 column"), "{args:?}: {err}");
     }
     assert!(!out.exists(), "a refused command creates nothing");
@@ -512,11 +519,7 @@ fn eval_plays_a_scripted_team_and_refuses_bad_policies_in_one_line() {
         ),
         (vec!["eval", "--experiment", "fixed1"], "--model"),
     ] {
-        let r = cmd(&args).output().unwrap();
-        assert!(!r.status.success());
-        let err = String::from_utf8_lossy(&r.stderr);
-        assert_eq!(err.trim().lines().count(), 1, "{args:?}: {err}");
-        assert!(err.contains(want), "{args:?}: {err}");
+        refused(&args, want);
     }
 }
 
@@ -585,11 +588,7 @@ fn bench_runs_one_part_alone_on_either_engine() {
             "--batch = 0, --rounds = 200: both must be at least 1",
         ),
     ] {
-        let r = cmd(args).output().unwrap();
+        let (r, _) = refused(args, says);
         assert_eq!(r.status.code(), Some(1), "{args:?}");
-        assert!(
-            String::from_utf8_lossy(&r.stderr).contains(says),
-            "{args:?}"
-        );
     }
 }

@@ -37,6 +37,11 @@ fn batch(size: usize, seed: u64) -> Batch {
     rb.sample(size, &mut rng)
 }
 
+/// A tensor's values, flattened.
+fn flat(t: &Tensor) -> Vec<f32> {
+    t.flatten_all().unwrap().to_vec1().unwrap()
+}
+
 fn close(a: f64, b: f64, tol: f64, what: &str) {
     assert!(
         (a - b).abs() <= tol * (1.0 + b.abs()),
@@ -63,7 +68,7 @@ fn forward_and_gradients_equal_candles_on_a_random_network() {
     let out = net.forward(xv.as_tensor()).unwrap();
     let ct = Tensor::from_vec(c.clone(), (3, rows, 3), &Device::Cpu).unwrap();
     let grads = (&out * &ct).unwrap().sum_all().unwrap().backward().unwrap();
-    let want_out: Vec<f32> = out.flatten_all().unwrap().to_vec1().unwrap();
+    let want_out = flat(&out);
     let layers = Layers::read(&vm, "net", 3, &dims).unwrap();
     for i in 0..3 {
         let view = View {
@@ -91,25 +96,13 @@ fn forward_and_gradients_equal_candles_on_a_random_network() {
                 ("bias", &g.b[k], dims[k + 1]),
             ] {
                 let var = vm.data().lock().unwrap()[&format!("net.l{k}.{name}")].clone();
-                let want: Vec<f32> = grads
-                    .get(var.as_tensor())
-                    .unwrap()
-                    .flatten_all()
-                    .unwrap()
-                    .to_vec1()
-                    .unwrap();
+                let want = flat(grads.get(var.as_tensor()).unwrap());
                 for (a, b) in mine.iter().zip(&want[i * size..(i + 1) * size]) {
                     close(*a as f64, *b as f64, 1e-5, name);
                 }
             }
         }
-        let want_in: Vec<f32> = grads
-            .get(xv.as_tensor())
-            .unwrap()
-            .flatten_all()
-            .unwrap()
-            .to_vec1()
-            .unwrap();
+        let want_in = flat(grads.get(xv.as_tensor()).unwrap());
         for (a, b) in d_in
             .unwrap()
             .iter()
@@ -144,8 +137,7 @@ fn update_rounds_equal_candles() {
         close(l2.actor_grad, l1.actor_grad, 1e-4, "actor gradient norm");
     }
     for ((name, a), (_, b)) in fast.named_vars().iter().zip(slow.named_vars()) {
-        let a: Vec<f32> = a.as_tensor().flatten_all().unwrap().to_vec1().unwrap();
-        let b: Vec<f32> = b.as_tensor().flatten_all().unwrap().to_vec1().unwrap();
+        let (a, b) = (flat(a.as_tensor()), flat(b.as_tensor()));
         for (x, y) in a.iter().zip(&b) {
             assert!((x - y).abs() < 1e-6, "{name}: {x} vs {y}");
         }
@@ -162,8 +154,7 @@ fn update_rounds_equal_candles() {
                 .chain(&slow.critic_opt.moments()),
         )
     {
-        let a: Vec<f32> = a.flatten_all().unwrap().to_vec1().unwrap();
-        let b: Vec<f32> = b.flatten_all().unwrap().to_vec1().unwrap();
+        let (a, b) = (flat(a), flat(b));
         // Relative to the tensor's largest moment: a small gradient component that comes of
         // cancellation has a larger relative rounding error (seen under wasm: 8e-4 on 1.7e-7).
         let scale = b.iter().fold(0f32, |m, y| m.max(y.abs()));

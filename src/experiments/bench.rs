@@ -72,6 +72,32 @@ pub fn random_replay(rng: &mut Rng, n: usize) -> Replay {
     rb
 }
 
+/// Seconds that `steps` environment steps of `sc` take (from a reset, uniform random chaser
+/// actions, every step observed, a new episode whenever one ends), and a checksum of what they
+/// computed, so that none of it can be optimised away.
+pub fn time_env(
+    sc: &mut Scenario,
+    steps: usize,
+    rng: &mut Rng,
+    clock: &dyn Fn() -> f64,
+) -> (f64, f64) {
+    sc.reset(rng);
+    let mut obs = vec![0.0f32; N_CHASERS * OBS_DIM];
+    let mut checksum = 0.0f64;
+    let t0 = clock();
+    for _ in 0..steps {
+        let a: [[f64; 2]; N_CHASERS] =
+            std::array::from_fn(|_| [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)]);
+        let out = sc.step(&a, None, rng);
+        observe(sc, &mut obs);
+        checksum += out.rewards[0].extrinsic() + obs[3] as f64;
+        if out.terminated || out.truncated {
+            sc.reset(rng);
+        }
+    }
+    (clock() - t0, checksum)
+}
+
 /// Seconds that `rounds` update rounds at `batch` take, after one warm-up round.
 pub fn time_updates(
     agents: &mut Maddpg,
@@ -99,20 +125,9 @@ pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
     let mut ecfg = cfg.clone();
     ecfg.task.start = Start::Random;
     let mut sc = Scenario::new(&ecfg);
-    sc.reset(&mut rng);
-    let mut obs = vec![0.0f32; N_CHASERS * OBS_DIM];
     let steps = at_least(2_000_000.0 * scale, 1000);
-    let t0 = clock();
-    for _ in 0..steps {
-        let a: [[f64; 2]; N_CHASERS] =
-            std::array::from_fn(|_| [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)]);
-        let out = sc.step(&a, None, &mut rng);
-        observe(&sc, &mut obs);
-        if out.terminated || out.truncated {
-            sc.reset(&mut rng);
-        }
-    }
-    let env_steps_per_s = steps as f64 / (clock() - t0).max(1e-9);
+    let (secs, _) = time_env(&mut sc, steps, &mut rng, clock);
+    let env_steps_per_s = steps as f64 / secs.max(1e-9);
 
     // Update rounds on random transitions, and the actors' latency.
     let mut agents = Maddpg::new(&cfg.train, &mut rng)?;

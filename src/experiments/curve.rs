@@ -122,16 +122,9 @@ impl Curve {
     /// columns (those read as NaN).
     pub fn parse(text: &str) -> Result<Curve> {
         let mut lines = text.lines();
-        let head = lines.next();
-        let ncol = if head == Some(Curve::header().as_str()) {
-            NCOL
-        } else if head == Some(Curve::header_of(COLUMNS_V1).as_str()) {
-            COLUMNS_V1
-        } else {
-            return Err(Error::Input(
-                "curve.csv: the header is not the one this version writes".into(),
-            ));
-        };
+        let ncol = known_columns(lines.next(), Curve::header_of).ok_or_else(|| {
+            Error::Input("curve.csv: the header is not the one this version writes".into())
+        })?;
         let mut blocks = Vec::new();
         for (i, line) in lines.enumerate() {
             let bad = |what: &str| Error::Input(format!("curve.csv line {}: {what}", i + 2));
@@ -181,19 +174,20 @@ fn metric_cell(k: usize, s: &str) -> std::result::Result<f64, String> {
     }
 }
 
+/// How many metric columns a file whose first line is `head` holds: this version's, or those
+/// of a version from before the diagnostics; `header_of(n)` is the header with `n` columns.
+fn known_columns(head: Option<&str>, header_of: impl Fn(usize) -> String) -> Option<usize> {
+    [NCOL, COLUMNS_V1]
+        .into_iter()
+        .find(|&n| head == Some(header_of(n).as_str()))
+}
+
 /// Reads `episodes.csv` text into numeric rows (as [`crate::metrics::MetricRow::numeric`]).
 pub fn parse_episodes(text: &str) -> Result<Vec<[f64; NCOL]>> {
     let mut lines = text.lines();
-    let head = lines.next();
-    let ncol = if head == Some(crate::metrics::csv_header().as_str()) {
-        NCOL
-    } else if head == Some(METRIC_COLUMNS[..COLUMNS_V1].join(",").as_str()) {
-        COLUMNS_V1
-    } else {
-        return Err(Error::Input(
-            "episodes.csv: the header is not the one this version writes".into(),
-        ));
-    };
+    let ncol = known_columns(lines.next(), |n| METRIC_COLUMNS[..n].join(",")).ok_or_else(|| {
+        Error::Input("episodes.csv: the header is not the one this version writes".into())
+    })?;
     let mut rows = Vec::new();
     for (i, line) in lines.enumerate() {
         let bad = |what: &str| Error::Input(format!("episodes.csv line {}: {what}", i + 2));

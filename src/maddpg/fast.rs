@@ -207,7 +207,7 @@ impl Maddpg {
             critic: critic_loss / N as f64,
             actor: -q_mu_sum / n_b + self.cfg.actor_reg * pre_sq / (n_b * ACT_DIM as f64),
             q_mean: q_sum / n_b,
-            reward_abs: b.rew.iter().map(|r| r.abs() as f64).sum::<f64>() / b.rew.len() as f64,
+            reward_abs: b.mean_abs_reward(),
             critic_grad,
             actor_grad,
         })

@@ -4,10 +4,8 @@
 use std::time::Instant;
 
 use maddpg_e::config::{Config, Dynamics};
-use maddpg_e::obs::{observe, OBS_DIM};
 use maddpg_e::rng::Rng;
 use maddpg_e::scenario::Scenario;
-use maddpg_e::world::N_CHASERS;
 use maddpg_e::Error;
 
 /// Update rounds per second at `batch`, on a buffer of random transitions (the training
@@ -49,21 +47,10 @@ pub fn bench_env(steps: u64, dynamics: &str, seed: u64) -> Result<(), Error> {
     cfg.task.start = maddpg_e::config::Start::Random;
     let mut rng = Rng::new(seed);
     let mut sc = Scenario::new(&cfg);
-    sc.reset(&mut rng);
-    let mut obs = vec![0.0f32; N_CHASERS * OBS_DIM];
-    let mut checksum = 0.0f64;
     let t0 = Instant::now();
-    for _ in 0..steps {
-        let a: [[f64; 2]; N_CHASERS] =
-            std::array::from_fn(|_| [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)]);
-        let out = sc.step(&a, None, &mut rng);
-        observe(&sc, &mut obs);
-        checksum += out.rewards[0].extrinsic() + obs[3] as f64;
-        if out.terminated || out.truncated {
-            sc.reset(&mut rng);
-        }
-    }
-    let secs = t0.elapsed().as_secs_f64();
+    let clock = move || t0.elapsed().as_secs_f64();
+    let (secs, checksum) =
+        maddpg_e::experiments::bench::time_env(&mut sc, steps as usize, &mut rng, &clock);
     println!(
         "{{\"dynamics\": \"{dynamics}\", \"steps\": {steps}, \"seconds\": {secs:.4}, \"steps_per_second\": {:.0}, \"checksum\": {checksum:.3}}}",
         steps as f64 / secs

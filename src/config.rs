@@ -164,6 +164,20 @@ pub struct TrainConfig {
     /// How an update round is computed: `fast` (hand-written passes, `src/fastmlp.rs`) or
     /// `candle` (candle's ops and autograd). They agree to float rounding, not bit for bit.
     pub engine: Engine,
+    /// MATD3 / TD3's clipped double Q (Fujimoto et al. 2018; Ackermann et al. 2019): a second
+    /// critic per chaser, and the bootstrap takes the smaller of the two target critics. The
+    /// actor follows the first. Off in both presets (the paper's MADDPG has one critic); needs
+    /// `engine = fast`.
+    pub twin_critics: bool,
+    /// TD3's target policy smoothing: Gaussian noise of this sigma, clipped to
+    /// +-`target_noise_clip`, on the target actors' actions in the bootstrap; TD3: 0.2. 0 is
+    /// MADDPG's (off); needs `engine = fast`.
+    pub target_noise: f64,
+    /// The clip of `target_noise`; TD3: 0.5.
+    pub target_noise_clip: f64,
+    /// TD3's delayed policy updates: the actors and all targets step once every this many
+    /// critic steps; TD3: 2. 1 is MADDPG's; needs `engine = fast`.
+    pub policy_delay: usize,
     /// The curiosity module of `maddpg-icm`.
     pub icm: IcmConfig,
 }
@@ -190,6 +204,10 @@ impl Default for TrainConfig {
             noise_decay: 0.6,
             checkpoint_every: 1_000,
             engine: Engine::Fast,
+            twin_critics: false,
+            target_noise: 0.0,
+            target_noise_clip: 0.5,
+            policy_delay: 1,
             icm: IcmConfig::default(),
         }
     }
@@ -813,6 +831,24 @@ impl Config {
         c.range("train.noise_end", t.noise_end, 0.0, 10.0, false);
         c.range("train.noise_decay", t.noise_decay, 0.0, 1.0, false);
         c.count("train.checkpoint_every", t.checkpoint_every, 1, 10_000_000);
+        c.range("train.target_noise", t.target_noise, 0.0, 10.0, false);
+        c.range(
+            "train.target_noise_clip",
+            t.target_noise_clip,
+            0.0,
+            10.0,
+            false,
+        );
+        c.count("train.policy_delay", t.policy_delay, 1, 1000);
+        let td3 = t.twin_critics || t.target_noise > 0.0 || t.policy_delay > 1;
+        c.require(
+            !(td3 && t.engine == Engine::Candle),
+            format!(
+                "train.twin_critics = {}, train.target_noise = {} and train.policy_delay = {} \
+                 need train.engine = fast (the candle engine has MADDPG's single critic only)",
+                t.twin_critics, t.target_noise, t.policy_delay
+            ),
+        );
         c.range("train.icm.eta", t.icm.eta, 0.0, 1e3, false);
         c.range("train.icm.beta", t.icm.beta, 0.0, 1.0, false);
         c.range("train.icm.lr", t.icm.lr, 0.0, 1.0, true);

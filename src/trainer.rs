@@ -320,7 +320,7 @@ impl Trainer {
 
     fn update(&mut self) -> Result<()> {
         let batch = self.replay.sample(self.cfg.train.batch_size, &mut self.rng);
-        let losses = self.agents.update_round(&batch)?;
+        let losses = self.agents.update_round(&batch, &mut self.rng)?;
         if let Some(icm) = self.icm.as_mut() {
             self.sums.icm_loss += icm.update(&batch, self.cfg.train.grad_clip)?;
         }

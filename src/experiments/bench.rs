@@ -107,11 +107,12 @@ pub fn time_updates(
     rng: &mut Rng,
     clock: &dyn Fn() -> f64,
 ) -> Result<f64> {
-    agents.update_round(&rb.sample(batch, rng))?;
+    let b = rb.sample(batch, rng);
+    agents.update_round(&b, rng)?;
     let t0 = clock();
     for _ in 0..rounds {
         let b = rb.sample(batch, rng);
-        agents.update_round(&b)?;
+        agents.update_round(&b, rng)?;
     }
     Ok(clock() - t0)
 }

@@ -16,6 +16,7 @@ use crate::fastmlp::{backward, forward, Grads, Layers, Scratch, View};
 use crate::nets::{clip_grad_norm, soft_update};
 use crate::obs::OBS_DIM;
 use crate::replay::{Batch, ACT_DIM};
+use crate::rng::Rng;
 
 /// Chaser i's observation columns of a batch of joint observations.
 fn obs_of(data: &[f32], i: usize) -> View<'_> {
@@ -61,29 +62,44 @@ fn store_grads(
     Ok(())
 }
 
-/// One network kind's gradients into candle's `GradStore`, then the same norm, clipping and
-/// Adam step as the candle path; returns the norm before clipping.
-fn apply(
-    (vm, prefix, dims, vars): (&VarMap, &str, &[usize], &[Var]),
+/// One network kind's gradients: its variables and the per-chaser gradients of each of its
+/// networks (one, or two for the twin critics).
+struct Net<'a> {
+    vm: &'a VarMap,
+    prefix: &'static str,
+    vars: &'a [Var],
     grads: Vec<Grads>,
+}
+
+/// The networks' gradients into candle's `GradStore`, then the same norm, clipping (per
+/// network) and Adam step as the candle path; returns the first network's norm before clipping.
+fn apply(
+    nets: Vec<Net>,
+    dims: &[usize],
     clip: f64,
     opt: &mut Adam,
     s: &mut Scratch,
 ) -> Result<f64> {
     let mut store = GradStore::default();
-    store_grads(&mut store, vm, prefix, dims, &grads)?;
-    for g in grads {
-        s.recycle_grads(g);
+    let mut first_norm = None;
+    for net in nets {
+        store_grads(&mut store, net.vm, net.prefix, dims, &net.grads)?;
+        for g in net.grads {
+            s.recycle_grads(g);
+        }
+        let norm = grad_norm(&store, net.vars)?;
+        first_norm.get_or_insert(norm);
+        clip_grad_norm(&mut store, net.vars, clip)?;
     }
-    let norm = grad_norm(&store, vars)?;
-    clip_grad_norm(&mut store, vars, clip)?;
     opt.step(&store)?;
-    Ok(norm)
+    Ok(first_norm.unwrap_or(0.0))
 }
 
 impl Maddpg {
-    /// One update round, as [`Maddpg::update`], on the hand-written passes.
-    pub fn update_fast(&mut self, b: &Batch) -> Result<Losses> {
+    /// One update round, as [`Maddpg::update`], on the hand-written passes; with the TD3
+    /// options of [`crate::config::TrainConfig`] (twin critics, target smoothing drawn from
+    /// `rng`, delayed actor and target steps) where they are on.
+    pub fn update_fast(&mut self, b: &Batch, rng: &mut Rng) -> Result<Losses> {
         self.actors_changed();
         let bs = b.size;
         let (jo, ja) = (N * OBS_DIM, N * ACT_DIM);
@@ -103,47 +119,111 @@ impl Maddpg {
             cur_in[r * ci..r * ci + jo].copy_from_slice(&b.obs[r * jo..(r + 1) * jo]);
             cur_in[r * ci + jo..(r + 1) * ci].copy_from_slice(&b.act[r * ja..(r + 1) * ja]);
         }
+        let (sigma, clip) = (self.cfg.target_noise, self.cfg.target_noise_clip);
         for i in 0..N {
             let t = forward(&t_actor, i, obs_of(&b.next_obs, i), bs, &mut s);
             for (r, a) in t.output().chunks_exact(ACT_DIM).enumerate() {
                 for (k, v) in a.iter().enumerate() {
-                    next_in[r * ci + jo + i * ACT_DIM + k] = v.tanh();
+                    let mut a = v.tanh();
+                    if sigma > 0.0 {
+                        // TD3's smoothing: a' = clip(mu'(o') + clip(sigma N(0, 1), -c, c), -1, 1).
+                        let eps = (sigma * rng.normal()).clamp(-clip, clip) as f32;
+                        a = (a + eps).clamp(-1.0, 1.0);
+                    }
+                    next_in[r * ci + jo + i * ACT_DIM + k] = a;
                 }
             }
             s.recycle(t);
         }
         let critic = Layers::read(&self.critic_vm, "critic", N, &cd)?;
+        let twin = match (&self.critic2_vm, &self.target_critic2_vm) {
+            (Some(c2), Some(t2)) => Some((
+                Layers::read(c2, "critic2", N, &cd)?,
+                Layers::read(t2, "critic2", N, &cd)?,
+            )),
+            _ => None,
+        };
         let (mut critic_loss, mut q_sum) = (0f64, 0f64);
         let mut grads = Vec::with_capacity(N);
+        let mut grads2 = Vec::with_capacity(N);
         for i in 0..N {
             let q_next = forward(&t_critic, i, rows(&next_in, ci), bs, &mut s);
-            let q = forward(&critic, i, rows(&cur_in, ci), bs, &mut s);
-            let mut d_q = s.take_any(bs);
-            let mut loss = 0f64;
-            for (r, d) in d_q.iter_mut().enumerate() {
+            // Clipped double Q: with twin critics the bootstrap takes min(Q'_1, Q'_2).
+            let q2_next = twin
+                .as_ref()
+                .map(|(_, t2)| forward(t2, i, rows(&next_in, ci), bs, &mut s));
+            let mut ys = s.take_any(bs);
+            for (r, y) in ys.iter_mut().enumerate() {
+                let mut qn = q_next.output()[r];
+                if let Some(q2) = &q2_next {
+                    qn = qn.min(q2.output()[r]);
+                }
                 // y = R + gamma (1 - terminated) Q'; truncation is not masked.
-                let y = b.rew[r * N + i] + q_next.output()[r] * (1.0 - b.terminated[r]) * gamma;
-                let e = q.output()[r] - y;
-                loss += (e * e) as f64;
-                q_sum += q.output()[r] as f64;
-                // The loss is the sum over critics of each one's mean (N x the mean of all).
-                *d = 2.0 * e / bs as f32;
+                *y = b.rew[r * N + i] + qn * (1.0 - b.terminated[r]) * gamma;
             }
-            critic_loss += loss / bs as f64;
-            let (g, _) = backward(&critic, rows(&cur_in, ci), &q, &d_q, true, false, &mut s);
-            grads.push(g.expect("parameter gradients were asked for"));
             s.recycle(q_next);
-            s.recycle(q);
-            s.give(d_q);
+            if let Some(q2) = q2_next {
+                s.recycle(q2);
+            }
+            let fit = |net: &Layers, q_sum: &mut f64, s: &mut Scratch| {
+                let q = forward(net, i, rows(&cur_in, ci), bs, s);
+                let mut d_q = s.take_any(bs);
+                let mut loss = 0f64;
+                for (r, d) in d_q.iter_mut().enumerate() {
+                    let e = q.output()[r] - ys[r];
+                    loss += (e * e) as f64;
+                    *q_sum += q.output()[r] as f64;
+                    // The loss is the sum over critics of each one's mean (N x the mean of all).
+                    *d = 2.0 * e / bs as f32;
+                }
+                let (g, _) = backward(net, rows(&cur_in, ci), &q, &d_q, true, false, s);
+                s.recycle(q);
+                s.give(d_q);
+                (
+                    loss / bs as f64,
+                    g.expect("parameter gradients were asked for"),
+                )
+            };
+            let (loss, g) = fit(&critic, &mut q_sum, &mut s);
+            critic_loss += loss;
+            grads.push(g);
+            if let Some((c2, _)) = &twin {
+                let mut unused = 0f64; // q_mean and the loss report the first critic
+                grads2.push(fit(c2, &mut unused, &mut s).1);
+            }
+            s.give(ys);
         }
         s.give(next_in);
-        let critic_grad = apply(
-            (&self.critic_vm, "critic", &cd, &self.critic_vars),
+        let mut nets = vec![Net {
+            vm: &self.critic_vm,
+            prefix: "critic",
+            vars: &self.critic_vars,
             grads,
-            self.cfg.grad_clip,
-            &mut self.critic_opt,
-            &mut s,
-        )?;
+        }];
+        if let Some(vm) = &self.critic2_vm {
+            nets.push(Net {
+                vm,
+                prefix: "critic2",
+                vars: &self.critic2_vars,
+                grads: grads2,
+            });
+        }
+        let critic_grad = apply(nets, &cd, self.cfg.grad_clip, &mut self.critic_opt, &mut s)?;
+        let n_b = (N * bs) as f64;
+        if self.critic_opt.steps() % self.cfg.policy_delay != 0 {
+            // TD3's delay: no actor or target step this round.
+            s.give(cur_in);
+            self.scratch = s;
+            let (actor, actor_grad) = self.last_actor;
+            return Ok(Losses {
+                critic: critic_loss / N as f64,
+                actor,
+                q_mean: q_sum / n_b,
+                reward_abs: b.mean_abs_reward(),
+                critic_grad,
+                actor_grad,
+            });
+        }
 
         // 2. Actor, eq. 7, through the updated critics: chaser i's action slots take mu_i(o_i).
         let critic = Layers::read(&self.critic_vm, "critic", N, &cd)?;
@@ -190,22 +270,26 @@ impl Maddpg {
         }
         s.give(joint);
         s.give(cur_in);
-        let actor_grad = apply(
-            (&self.actor_vm, "actor", &ad, &self.actor_vars),
+        let nets = vec![Net {
+            vm: &self.actor_vm,
+            prefix: "actor",
+            vars: &self.actor_vars,
             grads,
-            self.cfg.grad_clip,
-            &mut self.actor_opt,
-            &mut s,
-        )?;
+        }];
+        let actor_grad = apply(nets, &ad, self.cfg.grad_clip, &mut self.actor_opt, &mut s)?;
         self.scratch = s;
 
         // 3. Eq. 9.
         soft_update(&self.actor_vm, &self.target_actor_vm, self.cfg.tau)?;
         soft_update(&self.critic_vm, &self.target_critic_vm, self.cfg.tau)?;
-        let n_b = (N * bs) as f64;
+        if let (Some(c2), Some(t2)) = (&self.critic2_vm, &self.target_critic2_vm) {
+            soft_update(c2, t2, self.cfg.tau)?;
+        }
+        let actor = -q_mu_sum / n_b + self.cfg.actor_reg * pre_sq / (n_b * ACT_DIM as f64);
+        self.last_actor = (actor, actor_grad);
         Ok(Losses {
             critic: critic_loss / N as f64,
-            actor: -q_mu_sum / n_b + self.cfg.actor_reg * pre_sq / (n_b * ACT_DIM as f64),
+            actor,
             q_mean: q_sum / n_b,
             reward_abs: b.mean_abs_reward(),
             critic_grad,

@@ -178,6 +178,11 @@ pub struct TrainConfig {
     /// TD3's delayed policy updates: the actors and all targets step once every this many
     /// critic steps; TD3: 2. 1 is MADDPG's; needs `engine = fast`.
     pub policy_delay: usize,
+    /// Learning from demonstrations (Vecerik et al. 2017, Nair et al. 2018): the first this many
+    /// episodes are driven by the scripted `encircle` team (`src/scripted.rs`) plus the same
+    /// exploration noise, and stored like any other; the actors act from the next one on. 0
+    /// (both presets) is the paper's: no demonstrations.
+    pub demo_episodes: usize,
     /// The curiosity module of `maddpg-icm`.
     pub icm: IcmConfig,
 }
@@ -208,6 +213,7 @@ impl Default for TrainConfig {
             target_noise: 0.0,
             target_noise_clip: 0.5,
             policy_delay: 1,
+            demo_episodes: 0,
             icm: IcmConfig::default(),
         }
     }
@@ -849,6 +855,7 @@ impl Config {
                 t.twin_critics, t.target_noise, t.policy_delay
             ),
         );
+        c.count("train.demo_episodes", t.demo_episodes, 0, t.episodes);
         c.range("train.icm.eta", t.icm.eta, 0.0, 1e3, false);
         c.range("train.icm.beta", t.icm.beta, 0.0, 1.0, false);
         c.range("train.icm.lr", t.icm.lr, 0.0, 1.0, true);

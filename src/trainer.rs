@@ -31,6 +31,7 @@ use crate::obs::{observe, OBS_DIM};
 use crate::replay::{Replay, Transition};
 use crate::rng::Rng;
 use crate::scenario::Scenario;
+use crate::scripted::Policy;
 use crate::world::N_CHASERS;
 
 const N: usize = N_CHASERS;
@@ -239,8 +240,14 @@ impl Trainer {
             self.between_episodes = false;
             self.start_episode();
         }
-        // Act: the actors' deterministic action plus Gaussian noise, clipped to [-1, 1].
-        let mut act = self.agents.act(&self.obs)?;
+        // Act: the actors' deterministic action plus Gaussian noise, clipped to [-1, 1]; in
+        // the first `demo_episodes` the encircling script's action instead of the actors'.
+        let mut act = if self.episode < self.cfg.train.demo_episodes {
+            let demo = Policy::Encircle.actions(&self.sc);
+            demo.iter().flatten().map(|&a| a as f32).collect()
+        } else {
+            self.agents.act(&self.obs)?
+        };
         for a in &mut act {
             *a = (*a as f64 + self.sums.sigma * self.rng.normal()).clamp(-1.0, 1.0) as f32;
         }

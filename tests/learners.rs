@@ -380,3 +380,40 @@ fn corrupt_and_foreign_snapshots_are_refused() {
     assert_eq!(restored.episodes_done(), 1);
     assert_eq!(restored.total_steps(), tr.total_steps());
 }
+
+#[test]
+fn demonstration_episodes_are_the_encircling_scripts() {
+    // `train.demo_episodes = 10` on `fixed1` with no noise and no updates: the first ten
+    // episodes are the encircling script's (which contains the target there in 99.9 % of
+    // episodes, README), the next ten the untrained actors'.
+    let mut cfg = Config::default();
+    cfg.train.episodes = 20;
+    cfg.train.demo_episodes = 10;
+    cfg.train.noise_start = 0.0;
+    cfg.train.noise_end = 0.0;
+    cfg.train.learning_starts = 1_000_000;
+    let mut tr = Trainer::new(cfg).unwrap();
+    while !tr.finished() {
+        tr.run(500).unwrap();
+    }
+    let rows = tr.take_rows();
+    let caught = |rs: &[maddpg_e::metrics::MetricRow]| rs.iter().filter(|r| r.score > 0.0).count();
+    assert!(
+        caught(&rows[..10]) >= 9,
+        "the script catches: {}",
+        caught(&rows[..10])
+    );
+    assert!(
+        caught(&rows[10..]) <= 1,
+        "the actors do not: {}",
+        caught(&rows[10..])
+    );
+    let err = Config::default()
+        .set("train.demo_episodes=40000")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("train.demo_episodes = 40000 is outside [0, 30000]"),
+        "{err}"
+    );
+}

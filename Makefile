@@ -16,7 +16,7 @@ PY := $(VENV)/bin/python
 
 .PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm \
         test-browser tools-chromium tools-cluster test-cluster \
-        mpe2-fixtures bench-env bench-update learn-browser bench-browser bench-first-chart reference bench
+        mpe2-fixtures bench-env bench-update learn-browser bench-browser bench-first-chart reference results bench
 
 serve: tools pkg
 	cd www && npx vite --port $(PORT)
@@ -115,10 +115,31 @@ learn-browser:
 
 # The page's reference curves: the comparison in results/browser-fixed1 (regenerate it with the
 # command in its summary.md, or `compare --resume results/browser-fixed1`), copied as gather wrote it.
+# The paper-scale panel's: each results/paper-E with finished runs, as public/reference/paper-E.json
+# (commit a comparison when all its runs have finished: tests/results.rs checks them all).
 reference:
 	cargo run --release --quiet --bin maddpg-e -- compare --gather results/browser-fixed1 > /dev/null
 	mkdir -p www/public/reference
 	cp results/browser-fixed1/reference.json www/public/reference/fixed1.json
+	@for d in results/paper-*; do [ -f $$d/compare.json ] || continue; \
+	  if ! cargo run --release --quiet --bin maddpg-e -- compare --gather $$d > /dev/null; then \
+	    echo "reference: $$d skipped"; continue; fi; \
+	  cp $$d/reference.json www/public/reference/$$(basename $$d).json; done
+
+# The paper's scale (Tables 4 and 5, docs/RESULTS.md): the `paper` preset, all three algorithms,
+# report seeds 11-15, one comparison per experiment in results/paper-E. Resumable: a comparison
+# that exists is continued (finished runs kept, the others resume from their checkpoints), a
+# missing one is planned first. Two runs at a time (RESULTS_JOBS), under nice; 15 runs of
+# 30,000 episodes took 43-47 minutes a comparison on two cores (docs/RESULTS.md).
+RESULTS_EXPERIMENTS ?= fixed1 fixed2 random
+RESULTS_SEEDS ?= 11-15
+RESULTS_JOBS ?= 2
+results: tools-rust
+	cargo build --release --quiet --bin maddpg-e
+	@for e in $(RESULTS_EXPERIMENTS); do d=results/paper-$$e; \
+	  [ -f $$d/compare.json ] || target/release/maddpg-e compare --preset paper --experiment $$e \
+	    --seeds $(RESULTS_SEEDS) --out $$d --plan > /dev/null; \
+	  nice target/release/maddpg-e compare --resume $$d --jobs $(RESULTS_JOBS); done
 
 # The training benchmark, native and wasm under Node, the same workload (src/experiments/bench.rs):
 # target/bench/native.json and target/bench/wasm-node.json, then the wasm/native ratios.

@@ -111,4 +111,36 @@ fn the_page_ships_the_reference_gather_wrote() {
         shipped, made,
         "run `make reference` after regathering results/browser-fixed1"
     );
+    // The paper-scale panel: one shipped file per results/paper-E, and none without one.
+    let mut paper = 0;
+    for dir in comparisons() {
+        let name = dir.file_name().unwrap().to_string_lossy().into_owned();
+        if !name.starts_with("paper-") {
+            continue;
+        }
+        paper += 1;
+        let shipped = std::fs::read(root().join(format!("www/public/reference/{name}.json")))
+            .unwrap_or_else(|e| {
+                panic!("www/public/reference/{name}.json: {e}; run `make reference`")
+            });
+        let made = std::fs::read(dir.join("reference.json")).unwrap();
+        assert_eq!(
+            shipped, made,
+            "run `make reference` after regathering {name}"
+        );
+    }
+    let shipped = std::fs::read_dir(root().join("www/public/reference"))
+        .unwrap()
+        .filter(|e| {
+            e.as_ref()
+                .unwrap()
+                .file_name()
+                .to_string_lossy()
+                .starts_with("paper-")
+        })
+        .count();
+    assert_eq!(
+        shipped, paper,
+        "a shipped paper-scale reference has no comparison"
+    );
 }

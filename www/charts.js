@@ -147,6 +147,45 @@ function referencePlugin(pick, scale) {
   };
 }
 
+/**
+ * A chart of a shipped reference alone (no live run): one column of every algorithm, mean and
+ * one-standard-deviation band, times `k`; the paper-scale panel (paper.js) draws three.
+ */
+export function referenceChart(el, ref, col, k, title, height = 170) {
+  const curves = Object.entries(ref.algorithms).map(([name, a]) => ({
+    name,
+    x: a.episode,
+    mean: a.columns[col].mean.map((v) => (v == null ? NaN : v * k)),
+    std: a.columns[col].std.map((v) => (v == null ? 0 : v * k)),
+  }));
+  let lo = Infinity;
+  let hi = -Infinity;
+  let xmax = 1;
+  for (const c of curves) {
+    c.mean.forEach((m, i) => {
+      if (!Number.isFinite(m)) return;
+      lo = Math.min(lo, m - c.std[i]);
+      hi = Math.max(hi, m + c.std[i]);
+    });
+    xmax = Math.max(xmax, ...c.x);
+  }
+  if (!Number.isFinite(lo)) [lo, hi] = [0, 1];
+  const pad = (hi - lo) * 0.05 || 1;
+  el.innerHTML = '';
+  const opts = {
+    title,
+    width: Math.max(260, el.clientWidth || 400),
+    height,
+    scales: { x: { time: false, range: () => [0, xmax] }, y: { range: () => [lo - pad, hi + pad] } },
+    // Legend entries only: the curves are drawn by the reference plugin, not as series.
+    series: [{ label: 'episode' }, ...curves.map((c) => ({ label: c.name, stroke: RUN_COLORS[c.name], width: 0, points: { show: false } }))],
+    axes: [{ label: 'episode' }, {}],
+    legend: { live: false },
+    plugins: [referencePlugin(() => curves, 'y')],
+  };
+  return new uPlot(opts, [[0, xmax], ...curves.map(() => [null, null])], el);
+}
+
 /** Per series, the index of its latest value (legends show it when nothing is hovered). */
 function latestIdxs(u) {
   return u.data.map((col) => {

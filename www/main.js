@@ -1,8 +1,8 @@
 // The page: controls, the arena animation, charts, the emotion panel and sandbox. Training
 // happens in module workers (worker.js); every array layout comes from the Rust schema they
 // send. One concern per module: url.js (the address and its checks), arena.js, charts.js,
-// reference.js (the shipped curves), explainer.js (eqs. 10-14 for one episode), sandbox.js,
-// controls.js (sliders, the presets table, downloads).
+// reference.js (the shipped curves), paper.js (the paper-scale results), explainer.js (eqs.
+// 10-14 for one episode), sandbox.js, controls.js (sliders, the presets table, downloads).
 import { MSG, STEPS_PER_SECOND } from './protocol.js';
 import { Arena } from './arena.js';
 import { Charts, Run } from './charts.js';
@@ -10,6 +10,7 @@ import {
   SLIDERS, SEED_MAX, checkParams, droppedNotice, getPath, setPath, writeUrl as replaceUrl,
 } from './url.js';
 import { loadReference, describe } from './reference.js';
+import { showPaperScale } from './paper.js';
 import { renderExplainer, playRow } from './explainer.js';
 import { Sandbox } from './sandbox.js';
 import { buildSliders, renderPresets, download, csvText } from './controls.js';
@@ -29,6 +30,7 @@ const state = {
   lastRow: null,
   rafIntervals: [],
   reference: null,
+  paper: null, // the paper-scale charts by experiment (paper.js)
   dropped: [],
 };
 window.__playground = state; // for the browser tests and the benchmark
@@ -433,7 +435,10 @@ function wire() {
   $('arena').addEventListener('touchstart', touch, { passive: false });
   $('arena').addEventListener('touchmove', touch, { passive: false });
   $('arena').addEventListener('touchend', () => state.workers[viewIndex()].postMessage({ type: MSG.STEER, dx: 0, dy: 0 }));
-  window.addEventListener('resize', () => charts.resize());
+  window.addEventListener('resize', () => {
+    charts.resize();
+    for (const p of Object.values(state.paper || {})) p.setSize({ width: Math.max(260, p.root.parentElement.clientWidth || 400), height: p.height });
+  });
 }
 
 let charts = null;
@@ -456,5 +461,6 @@ applyUrl();
 wire();
 startRuns();
 showReference();
+showPaperScale($('paper-charts')).then((p) => { state.paper = p; });
 if (!arrival.ok.algo) loadPretrained(); // competent chasers in the first second
 requestAnimationFrame(animate);

@@ -41,11 +41,12 @@ fn font() -> Result<()> {
     .map_err(Error::Input)
 }
 
+/// The paper's colours (Figures 5-11: MADDPG-E green, MADDPG-ICM red, MADDPG blue), the page's.
 fn colour(algorithm: &str) -> RGBColor {
     match algorithm {
-        "maddpg-e" => RGBColor(214, 39, 40),
-        "maddpg-icm" => RGBColor(31, 119, 180),
-        _ => RGBColor(44, 160, 44),
+        "maddpg-e" => RGBColor(30, 142, 62),
+        "maddpg-icm" => RGBColor(192, 57, 43),
+        _ => RGBColor(31, 95, 191),
     }
 }
 

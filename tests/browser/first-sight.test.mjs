@@ -199,6 +199,47 @@ test('the shipped reference is the one gather wrote into results/', () => {
   assert.equal(shipped, made);
 });
 
+test('the paper-scale panel draws each committed comparison, and says which are not run yet', async () => {
+  const { page, problems, close } = await open();
+  const exps = ['fixed1', 'fixed2', 'random'];
+  const shipped = exps.filter((e) => fs.existsSync(path.join(WWW, `public/reference/paper-${e}.json`)));
+  await until(page, 'the paper-scale panel', (n) => document.querySelectorAll('.paper figcaption').length === 3
+    && !!window.__playground.paper && Object.keys(window.__playground.paper).length === n, 20000, shipped.length);
+  const info = await page.evaluate(() => Object.fromEntries(['fixed1', 'fixed2', 'random'].map((e) => {
+    const el = document.querySelector(`[data-testid=paper-${e}]`);
+    const p = window.__playground.paper[e];
+    return [e, {
+      caption: el.parentElement.querySelector('figcaption').textContent,
+      canvas: !!el.querySelector('canvas'),
+      xmax: p ? p.scales.x.max : null,
+      legend: p ? p.series.slice(1).map((s) => s.label).sort() : [],
+    }];
+  })));
+  for (const e of exps) {
+    if (shipped.includes(e)) {
+      assert.ok(info[e].canvas, `${e}: a chart`);
+      assert.ok(info[e].xmax >= 30000, `${e}: x spans 30,000 episodes (${info[e].xmax})`);
+      assert.deepEqual(info[e].legend, ['maddpg', 'maddpg-e', 'maddpg-icm']);
+      assert.match(info[e].caption, /mean ± 1 std over \d+ seeds/i);
+    } else {
+      assert.match(info[e].caption, /not run yet/);
+    }
+  }
+  // Drawn: the canvas is not blank where a chart is.
+  if (shipped.length) {
+    const blank = await page.evaluate((e) => {
+      const c = document.querySelector(`[data-testid=paper-${e}] canvas`);
+      const d = c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+      let colored = 0;
+      for (let i = 0; i < d.length; i += 4) if (d[i + 3] > 0 && !(d[i] === d[i + 1] && d[i + 1] === d[i + 2])) colored += 1;
+      return colored;
+    }, shipped[0]);
+    assert.ok(blank > 100, `coloured pixels of the curves: ${blank}`);
+  }
+  assert.deepEqual(problems, []);
+  await close();
+});
+
 test('the naive and the encircling scripted teams replay in the arena', async () => {
   const { page, problems, close } = await open('?algo=maddpg-e&exp=random&preset=browser&seed=4&speed=fast');
   for (const [button, kind, label] of [['scripted-greedy', 'scripted-greedy', /naive team/], ['scripted-encircle', 'scripted-encircle', /encircling/]]) {

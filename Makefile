@@ -118,11 +118,12 @@ learn-browser:
 # The paper-scale panel's: each results/paper-E with finished runs, as public/reference/paper-E.json
 # (commit a comparison when all its runs have finished: tests/results.rs checks them all).
 reference:
-	cargo run --release --quiet --bin maddpg-e -- compare --gather results/browser-fixed1 > /dev/null
+	cargo build --release --quiet --bin maddpg-e
+	target/release/maddpg-e compare --gather results/browser-fixed1 > /dev/null
 	mkdir -p www/public/reference
 	cp results/browser-fixed1/reference.json www/public/reference/fixed1.json
 	@for d in results/paper-*; do [ -f $$d/compare.json ] || continue; \
-	  if ! cargo run --release --quiet --bin maddpg-e -- compare --gather $$d > /dev/null; then \
+	  if ! target/release/maddpg-e compare --gather $$d > /dev/null; then \
 	    echo "reference: $$d skipped"; continue; fi; \
 	  cp $$d/reference.json www/public/reference/$$(basename $$d).json; done
 

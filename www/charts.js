@@ -152,23 +152,9 @@ function referencePlugin(pick, scale) {
  * one-standard-deviation band, times `k`; the paper-scale panel (paper.js) draws three.
  */
 export function referenceChart(el, ref, col, k, title, height = 170) {
-  const curves = Object.entries(ref.algorithms).map(([name, a]) => ({
-    name,
-    x: a.episode,
-    mean: a.columns[col].mean.map((v) => (v == null ? NaN : v * k)),
-    std: a.columns[col].std.map((v) => (v == null ? 0 : v * k)),
-  }));
-  let lo = Infinity;
-  let hi = -Infinity;
-  let xmax = 1;
-  for (const c of curves) {
-    c.mean.forEach((m, i) => {
-      if (!Number.isFinite(m)) return;
-      lo = Math.min(lo, m - c.std[i]);
-      hi = Math.max(hi, m + c.std[i]);
-    });
-    xmax = Math.max(xmax, ...c.x);
-  }
+  const curves = curvesOf(ref, col, k);
+  let { lo, hi, xmax } = extentOf(curves);
+  xmax = Math.max(xmax, 1);
   if (!Number.isFinite(lo)) [lo, hi] = [0, 1];
   const pad = (hi - lo) * 0.05 || 1;
   el.innerHTML = '';
@@ -192,6 +178,34 @@ function latestIdxs(u) {
     for (let i = col.length - 1; i >= 0; i--) if (col[i] != null) return i;
     return null;
   });
+}
+
+/** A reference's curves of column `col` times `k`, per algorithm (only `only` if given). */
+function curvesOf(ref, col, k, only) {
+  return Object.entries(ref.algorithms)
+    .filter(([name]) => !only || name === only)
+    .map(([name, a]) => ({
+      name,
+      x: a.episode,
+      mean: a.columns[col].mean.map((v) => (v == null ? NaN : v * k)),
+      std: a.columns[col].std.map((v) => (v == null ? 0 : v * k)),
+    }));
+}
+
+/** The band's lowest and highest values and the last episode over `curves`. */
+function extentOf(curves) {
+  let lo = Infinity;
+  let hi = -Infinity;
+  let xmax = 0;
+  for (const c of curves) {
+    c.mean.forEach((m, i) => {
+      if (!Number.isFinite(m)) return;
+      lo = Math.min(lo, m - c.std[i]);
+      hi = Math.max(hi, m + c.std[i]);
+    });
+    xmax = Math.max(xmax, ...c.x);
+  }
+  return { lo, hi, xmax };
 }
 
 /** What each chart draws of a reference: the column, a scale factor and which algorithms. */
@@ -223,29 +237,11 @@ export class Charts {
     const ref = this.reference;
     const what = REFERENCE_OF[key];
     if (!ref || !what) return [];
-    return Object.entries(ref.algorithms)
-      .filter(([name]) => !what.only || name === what.only)
-      .map(([name, a]) => ({
-        name,
-        x: a.episode,
-        mean: a.columns[what.col].mean.map((v) => (v == null ? NaN : v * what.k)),
-        std: a.columns[what.col].std.map((v) => (v == null ? 0 : v * what.k)),
-      }));
+    return curvesOf(ref, what.col, what.k, what.only);
   }
 
   referenceExtent(key) {
-    let lo = Infinity;
-    let hi = -Infinity;
-    let xmax = 0;
-    for (const c of this.referenceCurves(key)) {
-      c.mean.forEach((m, i) => {
-        if (!Number.isFinite(m)) return;
-        lo = Math.min(lo, m - c.std[i]);
-        hi = Math.max(hi, m + c.std[i]);
-      });
-      xmax = Math.max(xmax, ...c.x);
-    }
-    return { lo, hi, xmax };
+    return extentOf(this.referenceCurves(key));
   }
 
   width(el) {

@@ -16,7 +16,8 @@ PY := $(VENV)/bin/python
 
 .PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm \
         test-browser tools-chromium tools-cluster test-cluster \
-        mpe2-fixtures bench-env bench-update learn-browser bench-browser bench-first-chart reference results bench
+        mpe2-fixtures bench-env bench-update learn-browser bench-browser bench-first-chart reference results bench \
+        ablations ablations-table
 
 serve: tools pkg
 	cd www && npx vite --port $(PORT)
@@ -83,6 +84,9 @@ check-fmt:
 
 test-rust: tools-cluster
 	RAYON_NUM_THREADS=1 cargo test --no-fail-fast
+	@# The committed ablation table is the one its script makes from the committed comparisons.
+	python3 results/ablations-table.py | diff results/ablations.md - \
+	  || { echo "results/ablations.md is stale: make ablations-table"; exit 1; }
 
 # compare --plan under GNU parallel and a one-node Slurm cluster started by the script (as root).
 test-cluster: tools-cluster
@@ -141,6 +145,19 @@ results: tools-rust
 	  [ -f $$d/compare.json ] || target/release/maddpg-e compare --preset paper --experiment $$e \
 	    --seeds $(RESULTS_SEEDS) --out $$d --plan > /dev/null; \
 	  nice target/release/maddpg-e compare --resume $$d --jobs $(RESULTS_JOBS); done
+
+# The ablations (docs/RESULTS.md): each of SPEC's and the task issue's choices the other way, on
+# fixed1 with the paper preset and seeds 11-13, one resumable comparison per arm in
+# results/ablation-NAME (results/ablations.sh lists the arms; ABLATIONS="touch causal" runs some).
+# ablations-table rewrites results/ablations.md from whatever has been gathered.
+ABLATIONS ?=
+ablations: tools-rust
+	cargo build --release --quiet --bin maddpg-e
+	results/ablations.sh $(ABLATIONS)
+	$(MAKE) --no-print-directory ablations-table
+
+ablations-table:
+	python3 results/ablations-table.py > results/ablations.md
 
 # The training benchmark, native and wasm under Node, the same workload (src/experiments/bench.rs):
 # target/bench/native.json and target/bench/wasm-node.json, then the wasm/native ratios.

@@ -353,6 +353,8 @@ pub enum TargetBehaviour {
     Static,
     /// Its action is given by the caller.
     External,
+    /// A DDPG prey trained beside the chasers on MPE's good-agent reward ([`crate::prey`]).
+    Learned,
 }
 
 /// When a chaser has "searched" the target (SPEC 1.5).

@@ -14,8 +14,8 @@
 //! assert_eq!(ev.mean_search_time, 5.0);
 //! ```
 
-use crate::config::Config;
-use crate::error::Result;
+use crate::config::{Config, TargetBehaviour};
+use crate::error::{Error, Result};
 use crate::frame::push_frame;
 use crate::obs::{observe, OBS_DIM};
 use crate::rng::Rng;
@@ -48,12 +48,33 @@ impl Evaluation {
 
 /// Runs `episodes` episodes of `cfg`'s task, each step's chaser actions from
 /// `act(scenario, observations)`; records the first episode's frames if `with_frames`.
+/// A learned target (`task.target = learned`) needs its actor: see [`evaluate_against`].
 pub fn evaluate(
     cfg: &Config,
     episodes: usize,
     seed: u64,
     with_frames: bool,
+    act: impl FnMut(&Scenario, &[f32]) -> Result<[[f64; 2]; N_CHASERS]>,
+) -> Result<Evaluation> {
+    if cfg.task.target == TargetBehaviour::Learned {
+        return Err(Error::Input(
+            "task.target = learned: the target's moves come from its trained actor, so evaluate a \
+             model trained with it (maddpg-e eval --model DIR/model.safetensors)"
+                .into(),
+        ));
+    }
+    evaluate_against(cfg, episodes, seed, with_frames, act, |_| Ok(None))
+}
+
+/// [`evaluate`] with the target's action of each step from `target(scenario)` (used by the
+/// `external` and `learned` behaviours; `None`: the behaviour's own).
+pub fn evaluate_against(
+    cfg: &Config,
+    episodes: usize,
+    seed: u64,
+    with_frames: bool,
     mut act: impl FnMut(&Scenario, &[f32]) -> Result<[[f64; 2]; N_CHASERS]>,
+    mut target: impl FnMut(&Scenario) -> Result<Option<[f64; 2]>>,
 ) -> Result<Evaluation> {
     let mut rng = Rng::new(seed);
     let mut sc = Scenario::new(cfg);
@@ -72,7 +93,8 @@ pub fn evaluate(
         loop {
             observe(&sc, &mut obs);
             let actions = act(&sc, &obs)?;
-            let out = sc.step(&actions, None, &mut rng);
+            let t = target(&sc)?;
+            let out = sc.step(&actions, t, &mut rng);
             if record {
                 push_frame(&sc, k + 1, Some(&out), &mut ev.frames);
             }

@@ -19,6 +19,7 @@ pub mod maddpg;
 pub mod metrics;
 pub mod nets;
 pub mod obs;
+pub mod prey;
 pub mod replay;
 pub mod rng;
 pub mod rollout;

@@ -270,8 +270,8 @@ impl Scenario {
         }
     }
 
-    /// One step: the target's action (`target_action` is used only by the `external`
-    /// behaviour; `None` means no action), physics, rewards, success.
+    /// One step: the target's action (`target_action` is used only by the `external` and
+    /// `learned` behaviours; `None` means no action), physics, rewards, success.
     pub fn step(
         &mut self,
         chaser_actions: &[[f64; 2]; N_CHASERS],
@@ -279,7 +279,9 @@ impl Scenario {
         rng: &mut Rng,
     ) -> StepOutcome {
         let target = match self.cfg.task.target {
-            TargetBehaviour::External => target_action.unwrap_or([0.0, 0.0]),
+            TargetBehaviour::External | TargetBehaviour::Learned => {
+                target_action.unwrap_or([0.0, 0.0])
+            }
             _ => self.target_policy(rng),
         };
         let actions = [
@@ -353,10 +355,12 @@ impl Scenario {
         let task = self.cfg.task;
         let me = self.world.movers[TARGET];
         match task.target {
-            TargetBehaviour::Static | TargetBehaviour::External => match self.world.cfg.dynamics {
-                Dynamics::Paper => [0.0, -1.0], // brake to a standstill
-                Dynamics::Mpe => [0.0, 0.0],    // damping stops it
-            },
+            TargetBehaviour::Static | TargetBehaviour::External | TargetBehaviour::Learned => {
+                match self.world.cfg.dynamics {
+                    Dynamics::Paper => [0.0, -1.0], // brake to a standstill
+                    Dynamics::Mpe => [0.0, 0.0],    // damping stops it
+                }
+            }
             TargetBehaviour::Evade => {
                 let mut flee = DVec2::ZERO;
                 let mut nearest2 = f64::INFINITY;

@@ -3,7 +3,7 @@
 //!
 //! A snapshot is a safetensors file (the format of [`crate::checkpoint`]): every network and
 //! target network by its checkpoint name, Adam's moments (`opt.<actor|critic|icm>.<k>`), the
-//! replay buffer's records as one `[len, record]` tensor (`replay`), and in the metadata the
+//! replay buffer's records as one `[len, record]` tensor (`replay`; a learned target's as `prey.replay`), and in the metadata the
 //! config and a [`State`] as JSON (episode, steps, update rounds, the RNG's position, the emotion
 //! module's H, m and C, the optimizers' step counts). Nothing of a running episode is saved:
 //! [`crate::trainer::Trainer`] snapshots only between episodes.
@@ -53,6 +53,9 @@ pub struct State {
     pub emotion: EmotionState,
     /// The replay slot written next.
     pub replay_next: usize,
+    /// The learned target's replay slot written next (0 without one).
+    #[serde(default)]
+    pub prey_replay_next: usize,
     /// Adam's step count per optimizer (`actor`, `critic`, `icm`).
     pub opt_steps: Vec<(String, usize)>,
 }
@@ -67,7 +70,12 @@ pub struct Parts<'a> {
     pub moments: Vec<(String, Vec<Tensor>)>,
     /// The replay buffer's records, flat.
     pub replay: &'a [f32],
+    /// The learned target's replay records, flat (`task.target = learned`).
+    pub prey_replay: Option<&'a [f32]>,
 }
+
+/// The tensor that holds the learned target's replay records.
+pub const PREY_REPLAY: &str = "prey.replay";
 
 /// A snapshot read back.
 pub struct Snapshot {
@@ -76,6 +84,8 @@ pub struct Snapshot {
     /// Every tensor but the replay buffer, by name.
     pub tensors: HashMap<String, Tensor>,
     pub replay: Vec<f32>,
+    /// The learned target's replay records, if the run has one.
+    pub prey_replay: Option<Vec<f32>>,
 }
 
 impl Snapshot {
@@ -143,6 +153,16 @@ fn views<'a>(p: &'a Parts<'a>) -> Result<Vec<(String, F32View<'a>)>> {
             data: Cow::Borrowed(p.replay),
         },
     ));
+    if let Some(data) = p.prey_replay {
+        let rec = crate::prey::Prey::record_len();
+        out.push((
+            PREY_REPLAY.into(),
+            F32View {
+                shape: vec![data.len() / rec, rec],
+                data: Cow::Borrowed(data),
+            },
+        ));
+    }
     Ok(out)
 }
 
@@ -199,6 +219,7 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot> {
         .map_err(|e| Error::Checkpoint(format!("corrupt tensor data ({e})")))?;
     let mut tensors = HashMap::new();
     let mut replay = Vec::new();
+    let mut prey_replay = None;
     for (name, view) in st.tensors() {
         if view.dtype() != Dtype::F32 {
             return Err(Error::Checkpoint(format!(
@@ -209,6 +230,8 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot> {
         let data: Vec<f32> = bytemuck::pod_collect_to_vec(view.data());
         if name == "replay" {
             replay = data;
+        } else if name == PREY_REPLAY {
+            prey_replay = Some(data);
         } else {
             let t = Tensor::from_vec(data, view.shape(), &Device::Cpu)?;
             tensors.insert(name, t);
@@ -219,5 +242,6 @@ pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot> {
         state,
         tensors,
         replay,
+        prey_replay,
     })
 }

@@ -20,7 +20,7 @@
 //! assert_eq!(rows[0].episode, 1);
 //! ```
 
-use crate::config::{Algorithm, Config, RewardMode, Timing};
+use crate::config::{Algorithm, Config, RewardMode, TargetBehaviour, Timing};
 use crate::emotion::Emotion;
 use crate::error::Result;
 use crate::frame::push_frame;
@@ -28,6 +28,7 @@ use crate::icm::Icm;
 use crate::maddpg::{Losses, Maddpg};
 use crate::metrics::MetricRow;
 use crate::obs::{observe, OBS_DIM};
+use crate::prey::{observe_prey, prey_reward, Prey, PREY_OBS_DIM};
 use crate::replay::{Replay, Transition};
 use crate::rng::Rng;
 use crate::scenario::Scenario;
@@ -72,6 +73,10 @@ pub struct Trainer {
     sc: Scenario,
     pub agents: Maddpg,
     pub icm: Option<Icm>,
+    /// The learned target's DDPG learner (`task.target = learned`).
+    pub prey: Option<Prey>,
+    /// The learned target's current observation.
+    prey_obs: [f32; PREY_OBS_DIM],
     pub emotion: Emotion,
     replay: Replay,
     obs: Vec<f32>,
@@ -101,6 +106,11 @@ impl Trainer {
             Algorithm::MaddpgIcm => Some(Icm::new(&cfg.train.icm, &mut rng)?),
             _ => None,
         };
+        // Drawn after everything else, so that runs without it keep their random stream.
+        let prey = match cfg.task.target {
+            TargetBehaviour::Learned => Some(Prey::new(&cfg.train, &mut rng)?),
+            _ => None,
+        };
         let emotion = Emotion::new(
             cfg.emotion,
             cfg.reward.search_bonus,
@@ -112,6 +122,8 @@ impl Trainer {
             rng,
             agents,
             icm,
+            prey,
+            prey_obs: [0.0; PREY_OBS_DIM],
             emotion,
             obs: vec![0.0; N * OBS_DIM],
             pending: Vec::new(),
@@ -196,6 +208,7 @@ impl Trainer {
         self.sc.reset(&mut self.rng);
         self.last = None;
         observe(&self.sc, &mut self.obs);
+        observe_prey(&self.sc, &mut self.prey_obs);
         self.sums = EpisodeSums {
             causal_c: self.emotion.causal_coefficient(),
             sigma: self.noise_sigma(),
@@ -253,8 +266,29 @@ impl Trainer {
         }
         let actions: [[f64; 2]; N] =
             std::array::from_fn(|i| [act[2 * i] as f64, act[2 * i + 1] as f64]);
-        let out = self.sc.step(&actions, None, &mut self.rng);
+        // The learned target acts like a chaser: its actor plus the same noise, clipped.
+        let target_act = match &self.prey {
+            Some(prey) => {
+                let a = prey.act(&self.prey_obs)?;
+                Some(a.map(|x| (x as f64 + self.sums.sigma * self.rng.normal()).clamp(-1.0, 1.0)))
+            }
+            None => None,
+        };
+        let out = self.sc.step(&actions, target_act, &mut self.rng);
         self.last = Some(out);
+        if let (Some(prey), Some(a)) = (self.prey.as_mut(), target_act) {
+            let mut next = [0.0; PREY_OBS_DIM];
+            observe_prey(&self.sc, &mut next);
+            let a = a.map(|x| x as f32);
+            prey.push(
+                &self.prey_obs,
+                a,
+                prey_reward(&self.sc),
+                &next,
+                out.terminated,
+            );
+            self.prey_obs = next;
+        }
         let mut next = vec![0.0; N * OBS_DIM];
         observe(&self.sc, &mut next);
         self.total_steps += 1;
@@ -330,6 +364,10 @@ impl Trainer {
         let losses = self.agents.update_round(&batch, &mut self.rng)?;
         if let Some(icm) = self.icm.as_mut() {
             self.sums.icm_loss += icm.update(&batch, self.cfg.train.grad_clip)?;
+        }
+        // The learned target updates on the chasers' schedule, from its own buffer.
+        if let Some(prey) = self.prey.as_mut() {
+            prey.update(&mut self.rng)?;
         }
         self.sums.losses += losses;
         self.sums.updates += 1;
@@ -419,12 +457,22 @@ impl Trainer {
     /// Greedy episodes (no noise) on a copy of the task, drawing starts and the target's noise
     /// from `Rng::new(seed)`; training state is not touched.
     pub fn evaluate(&self, episodes: usize, seed: u64, with_frames: bool) -> Result<Evaluation> {
-        crate::evaluate::evaluate(&self.cfg, episodes, seed, with_frames, |_, obs| {
+        let chasers = |_: &Scenario, obs: &[f32]| {
             let act = self.agents.act(obs)?;
             Ok(std::array::from_fn(|i| {
                 [act[2 * i] as f64, act[2 * i + 1] as f64]
             }))
-        })
+        };
+        // A learned target plays its final actor, without noise, as the chasers do.
+        let target = |sc: &Scenario| match &self.prey {
+            Some(prey) => {
+                let mut o = [0.0; PREY_OBS_DIM];
+                observe_prey(sc, &mut o);
+                Ok(Some(prey.act(&o)?.map(|x| x as f64)))
+            }
+            None => Ok(None),
+        };
+        crate::evaluate::evaluate_against(&self.cfg, episodes, seed, with_frames, chasers, target)
     }
 
     /// The running training episode's current state as one frame (the page's watch mode).
@@ -444,6 +492,9 @@ impl Trainer {
         let mut v = self.agents.named_vars();
         if let Some(icm) = &self.icm {
             v.extend(icm.named_vars());
+        }
+        if let Some(prey) = &self.prey {
+            v.extend(prey.named_vars());
         }
         v
     }
@@ -473,6 +524,16 @@ impl Trainer {
         if let Some(icm) = &self.icm {
             opts.push(("icm", &icm.opt));
         }
+        if let Some(prey) = &self.prey {
+            opts.extend([
+                ("prey_actor", &prey.actor_opt),
+                ("prey_critic", &prey.critic_opt),
+            ]);
+        }
+        let (prey_replay, prey_replay_next) = match &self.prey {
+            Some(p) => (Some(p.replay_raw().0), p.replay_raw().1),
+            None => (None, 0),
+        };
         Ok(crate::snapshot::Parts {
             cfg: &self.cfg,
             state: crate::snapshot::State {
@@ -482,6 +543,7 @@ impl Trainer {
                 rng: self.rng.state(),
                 emotion: self.emotion.state(),
                 replay_next,
+                prey_replay_next,
                 opt_steps: opts
                     .iter()
                     .map(|(n, o)| (n.to_string(), o.steps()))
@@ -493,6 +555,7 @@ impl Trainer {
                 .map(|(n, o)| (n.to_string(), o.moments()))
                 .collect(),
             replay,
+            prey_replay,
         })
     }
 
@@ -519,6 +582,18 @@ impl Trainer {
             .restore(&snap.moments("critic")?, step_of("critic")?)?;
         if let Some(icm) = tr.icm.as_mut() {
             icm.opt.restore(&snap.moments("icm")?, step_of("icm")?)?;
+        }
+        if let Some(prey) = tr.prey.as_mut() {
+            for (name, opt) in [
+                ("prey_actor", &mut prey.actor_opt),
+                ("prey_critic", &mut prey.critic_opt),
+            ] {
+                opt.restore(&snap.moments(name)?, step_of(name)?)?;
+            }
+            let data = snap.prey_replay.clone().ok_or_else(|| {
+                crate::Error::Checkpoint("no replay buffer for the learned target".into())
+            })?;
+            prey.restore_replay(data, st.prey_replay_next)?;
         }
         tr.replay = Replay::from_raw(tr.cfg.train.replay_capacity, snap.replay, st.replay_next)?;
         tr.rng = Rng::from_state(&st.rng);

@@ -4,34 +4,25 @@
 //! The data path reads in one direction: [`world`] (physics) -> [`scenario`] (the task:
 //! starts, target, rewards, success) -> [`obs`] (what chasers see) -> [`emotion`] (eqs. 10-14)
 //! -> the learners -> metrics -> the wasm worker -> the page. Only [`wasm`] knows wasm-bindgen.
+//! The folders follow it: [`env`], then [`learn`] and [`experiments`], with [`web`] at the edge.
 
-pub mod adam;
-pub mod checkpoint;
+// Grouped by layer (STYLE.md "When it grows"): env -> learn -> experiments, and web at the edge.
 pub mod config;
-pub mod emotion;
+pub mod env;
 pub mod error;
-pub mod evaluate;
 pub mod experiments;
-pub mod fastmlp;
-pub mod frame;
-pub mod icm;
-pub mod maddpg;
-pub mod metrics;
-pub mod nets;
-pub mod obs;
-pub mod prey;
-pub mod replay;
+pub mod learn;
 pub mod rng;
-pub mod rollout;
-pub mod scenario;
-pub mod schema;
-pub mod scripted;
-pub mod snapshot;
-pub mod trainer;
-pub mod world;
+pub mod web;
 
+// Each module also at the crate's root, where every path in the docs, tests and CLI names it.
+pub use env::{emotion, evaluate, obs, rollout, scenario, scripted, world};
+pub use learn::{
+    adam, checkpoint, fastmlp, icm, maddpg, metrics, nets, prey, replay, snapshot, trainer,
+};
 #[cfg(target_arch = "wasm32")]
-pub mod wasm;
+pub use web::wasm;
+pub use web::{frame, schema};
 
 pub use config::Config;
 pub use error::{Error, Result};

@@ -1,4 +1,4 @@
-//! The learned target (`task.target = learned`, src/prey.rs): MPE's good-agent reward against
+//! The learned target (`task.target = learned`, src/learn/prey.rs): MPE's good-agent reward against
 //! hand-computed values, a short training run in which the prey learns and acts, resume from a
 //! snapshot, and a clear error where no trained target exists.
 

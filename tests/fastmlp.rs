@@ -2,6 +2,8 @@
 //! path: forward values, gradients by candle's autograd, and whole update rounds. Runs natively
 //! and under `wasm-pack test --node`.
 
+mod common;
+
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
@@ -11,30 +13,12 @@ use maddpg_e::config::TrainConfig;
 use maddpg_e::fastmlp::{backward, forward, Layers, Scratch, View};
 use maddpg_e::maddpg::Maddpg;
 use maddpg_e::nets::{init_mlp, BatchedMlp};
-use maddpg_e::replay::{Batch, Replay, Transition};
+use maddpg_e::replay::Batch;
 use maddpg_e::rng::Rng;
-
-const OBS: usize = 3 * 18;
 
 /// Seeded random transitions with rewards in [-1, 1] and every fourth one terminal.
 fn batch(size: usize, seed: u64) -> Batch {
-    let mut rng = Rng::new(seed);
-    let mut rb = Replay::new(size);
-    let (mut o, mut a, mut n, mut r) = (vec![0f32; OBS], vec![0f32; 6], vec![0f32; OBS], [0f32; 3]);
-    for k in 0..size {
-        rng.fill_uniform(&mut o, 1.0);
-        rng.fill_uniform(&mut a, 1.0);
-        rng.fill_uniform(&mut n, 1.0);
-        rng.fill_uniform(&mut r, 1.0);
-        rb.push(&Transition {
-            obs: &o,
-            act: &a,
-            rew: &r,
-            next_obs: &n,
-            terminated: k % 4 == 0,
-        });
-    }
-    rb.sample(size, &mut rng)
+    common::random_batch(size, seed, 4)
 }
 
 /// A tensor's values, flattened.
@@ -183,7 +167,7 @@ fn actions_equal_candles_and_follow_updates_and_loaded_weights() {
     let mut fast = Maddpg::new(&fast_cfg, &mut Rng::new(3)).unwrap();
     let mut slow = Maddpg::new(&candle_cfg, &mut Rng::new(3)).unwrap();
     let b = batch(64, 1);
-    let obs = &b.obs[..OBS];
+    let obs = &b.obs[..common::OBS];
     let same = |f: &Maddpg, s: &Maddpg| {
         let (a, c) = (f.act(obs).unwrap(), s.act(obs).unwrap());
         assert_eq!(a.len(), 6);

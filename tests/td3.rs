@@ -3,36 +3,20 @@
 //! exactly as one critic does, a zero clip cancels the smoothing, a delayed round leaves the
 //! actors and targets alone, and the candle engine refuses them by name.
 
+mod common;
+
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use candle_core::Var;
 use maddpg_e::config::{Config, Engine, TrainConfig};
 use maddpg_e::maddpg::Maddpg;
-use maddpg_e::replay::{Batch, Replay, Transition};
+use maddpg_e::replay::Batch;
 use maddpg_e::rng::Rng;
-
-const OBS: usize = 3 * 18;
 
 /// Seeded random transitions with rewards in [-1, 1] and every third one terminal.
 fn batch(size: usize, seed: u64) -> Batch {
-    let mut rng = Rng::new(seed);
-    let mut rb = Replay::new(size);
-    let (mut o, mut a, mut n, mut r) = (vec![0f32; OBS], vec![0f32; 6], vec![0f32; OBS], [0f32; 3]);
-    for k in 0..size {
-        rng.fill_uniform(&mut o, 1.0);
-        rng.fill_uniform(&mut a, 1.0);
-        rng.fill_uniform(&mut n, 1.0);
-        rng.fill_uniform(&mut r, 1.0);
-        rb.push(&Transition {
-            obs: &o,
-            act: &a,
-            rew: &r,
-            next_obs: &n,
-            terminated: k % 3 == 0,
-        });
-    }
-    rb.sample(size, &mut rng)
+    common::random_batch(size, seed, 3)
 }
 
 /// Every parameter by checkpoint name, as plain numbers.

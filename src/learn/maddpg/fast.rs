@@ -210,19 +210,19 @@ impl Maddpg {
         }
         let critic_grad = apply(nets, &cd, self.cfg.grad_clip, &mut self.critic_opt, &mut s)?;
         let n_b = (N * bs) as f64;
+        let losses = |(actor, actor_grad): (f64, f64)| Losses {
+            critic: critic_loss / N as f64,
+            actor,
+            q_mean: q_sum / n_b,
+            reward_abs: b.mean_abs_reward(),
+            critic_grad,
+            actor_grad,
+        };
         if self.critic_opt.steps() % self.cfg.policy_delay != 0 {
             // TD3's delay: no actor or target step this round.
             s.give(cur_in);
             self.scratch = s;
-            let (actor, actor_grad) = self.last_actor;
-            return Ok(Losses {
-                critic: critic_loss / N as f64,
-                actor,
-                q_mean: q_sum / n_b,
-                reward_abs: b.mean_abs_reward(),
-                critic_grad,
-                actor_grad,
-            });
+            return Ok(losses(self.last_actor));
         }
 
         // 2. Actor, eq. 7, through the updated critics: chaser i's action slots take mu_i(o_i).
@@ -287,13 +287,6 @@ impl Maddpg {
         }
         let actor = -q_mu_sum / n_b + self.cfg.actor_reg * pre_sq / (n_b * ACT_DIM as f64);
         self.last_actor = (actor, actor_grad);
-        Ok(Losses {
-            critic: critic_loss / N as f64,
-            actor,
-            q_mean: q_sum / n_b,
-            reward_abs: b.mean_abs_reward(),
-            critic_grad,
-            actor_grad,
-        })
+        Ok(losses(self.last_actor))
     }
 }

@@ -105,6 +105,11 @@ pub struct IcmConfig {
     pub feature: usize,
     /// Hidden width of the encoder, inverse and forward models; SPEC 4: 64.
     pub hidden: usize,
+    /// With the fast engine, the per-step bonus on the hand-written passes (default true;
+    /// equal to candle's to float rounding, 4x less time per MADDPG-ICM run). The MADDPG-ICM
+    /// runs committed before it existed used candle's: `--set train.icm.fast_bonus=false` reruns
+    /// them as they ran.
+    pub fast_bonus: bool,
 }
 
 impl Default for IcmConfig {
@@ -115,6 +120,7 @@ impl Default for IcmConfig {
             lr: 1e-3,
             feature: 32,
             hidden: 64,
+            fast_bonus: true,
         }
     }
 }

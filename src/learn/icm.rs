@@ -4,6 +4,12 @@
 //! actions are continuous); forward model `[phi(o), a] -> 64 -> 32`. Loss
 //! `(1 - beta) L_inv + beta L_fwd`, beta = 0.2. Bonus `eta * 0.5 |f(phi(o), a) - phi(o')|^2`,
 //! computed when the transition is collected and logged apart from the extrinsic reward.
+//!
+//! The bonus is computed at every environment step, where candle's cost per operation, not the
+//! arithmetic, sets the pace (MADDPG-ICM ran 4x slower than MADDPG). With the fast engine
+//! (`train.engine = fast`) it runs on [`crate::fastmlp`]'s one-row passes over a copy of the
+//! parameters read once after each change; the update stays on candle (tests/icm.rs checks that
+//! both bonuses agree).
 
 use candle_core::{Device, Tensor, Var, D};
 use candle_nn::{VarBuilder, VarMap};
@@ -12,6 +18,7 @@ use crate::adam::Adam;
 
 use crate::config::IcmConfig;
 use crate::error::Result;
+use crate::fastmlp::{forward, Layers, Scratch, View};
 use crate::nets::{clip_grad_norm, init_mlp, sorted_vars, BatchedMlp};
 use crate::obs::OBS_DIM;
 use crate::replay::{Batch, ACT_DIM};
@@ -29,11 +36,15 @@ pub struct Icm {
     forward: BatchedMlp,
     vars: Vec<Var>,
     pub opt: Adam,
+    /// The bonus on the hand-written passes (the fast engine).
+    fast: bool,
+    /// The encoder's and the forward model's parameters for the fast bonus; `None` after a change.
+    cache: std::cell::RefCell<Option<[Layers; 2]>>,
 }
 
 impl Icm {
-    /// Fresh modules drawn from `rng`.
-    pub fn new(cfg: &IcmConfig, rng: &mut Rng) -> Result<Icm> {
+    /// Fresh modules drawn from `rng`; `fast`: the bonus on the hand-written passes.
+    pub fn new(cfg: &IcmConfig, fast: bool, rng: &mut Rng) -> Result<Icm> {
         let (h, f) = (cfg.hidden, cfg.feature);
         let dims = [
             ("icm.encoder", vec![OBS_DIM, h, f]),
@@ -55,7 +66,14 @@ impl Icm {
             opt: Adam::new(vars.clone(), cfg.lr)?,
             vars,
             vm,
+            fast,
+            cache: Default::default(),
         })
+    }
+
+    /// Drops the fast bonus's copy of the parameters (after loading or restoring them).
+    pub fn params_changed(&self) {
+        *self.cache.borrow_mut() = None;
     }
 
     /// `eta * 0.5 |f(phi(o), a) - phi(o')|^2` per chaser, for `[N, B, *]` inputs: `[N, B]`.
@@ -79,6 +97,14 @@ impl Icm {
 
     /// The bonus of one joint step (`obs`, `next`: `N * OBS`; `act`: `N * 2`), per chaser.
     pub fn bonus(&self, obs: &[f32], act: &[f32], next: &[f32]) -> Result<Vec<f32>> {
+        if self.fast {
+            return self.bonus_fast(obs, act, next);
+        }
+        self.bonus_candle(obs, act, next)
+    }
+
+    /// [`Icm::bonus`] on candle.
+    pub fn bonus_candle(&self, obs: &[f32], act: &[f32], next: &[f32]) -> Result<Vec<f32>> {
         let dev = &Device::Cpu;
         let o = Tensor::from_slice(obs, (N, 1, OBS_DIM), dev)?;
         let a = Tensor::from_slice(act, (N, 1, ACT_DIM), dev)?;
@@ -87,8 +113,54 @@ impl Icm {
         Ok((err * self.cfg.eta)?.flatten_all()?.to_vec1()?)
     }
 
+    /// [`Icm::bonus`] on the hand-written one-row passes: the same equation, per chaser.
+    pub fn bonus_fast(&self, obs: &[f32], act: &[f32], next: &[f32]) -> Result<Vec<f32>> {
+        let (h, f) = (self.cfg.hidden, self.cfg.feature);
+        let mut cache = self.cache.borrow_mut();
+        if cache.is_none() {
+            *cache = Some([
+                Layers::read(&self.vm, "icm.encoder", N, &[OBS_DIM, h, f])?,
+                Layers::read(&self.vm, "icm.forward", N, &[f + ACT_DIM, h, f])?,
+            ]);
+        }
+        let [encoder, model] = cache.as_ref().expect("filled above");
+        let mut s = Scratch::default();
+        let mut out = Vec::with_capacity(N);
+        let mut joint = vec![0f32; f + ACT_DIM];
+        for i in 0..N {
+            let at = |data| View {
+                data,
+                offset: i * OBS_DIM,
+                stride: OBS_DIM,
+            };
+            let phi = forward(encoder, i, at(obs), 1, &mut s);
+            let phi_next = forward(encoder, i, at(next), 1, &mut s);
+            joint[..f].copy_from_slice(phi.output());
+            joint[f..].copy_from_slice(&act[i * ACT_DIM..(i + 1) * ACT_DIM]);
+            let x = View {
+                data: &joint,
+                offset: 0,
+                stride: f + ACT_DIM,
+            };
+            let pred = forward(model, i, x, 1, &mut s);
+            // eta * 0.5 |f(phi(o), a) - phi(o')|^2
+            let sq: f32 = pred
+                .output()
+                .iter()
+                .zip(phi_next.output())
+                .map(|(p, q)| (p - q) * (p - q))
+                .sum();
+            out.push(sq * 0.5 * self.cfg.eta as f32);
+            for t in [phi, phi_next, pred] {
+                s.recycle(t);
+            }
+        }
+        Ok(out)
+    }
+
     /// One gradient step on a batch; returns the mean per-chaser loss.
     pub fn update(&mut self, b: &Batch, grad_clip: f64) -> Result<f64> {
+        self.params_changed();
         let dev = &Device::Cpu;
         let bs = b.size;
         let split = |x: &[f32], d: usize| -> Result<Tensor> {

@@ -20,7 +20,7 @@
 //! assert_eq!(rows[0].episode, 1);
 //! ```
 
-use crate::config::{Algorithm, Config, RewardMode, TargetBehaviour, Timing};
+use crate::config::{Algorithm, Config, Engine, RewardMode, TargetBehaviour, Timing};
 use crate::emotion::Emotion;
 use crate::error::Result;
 use crate::frame::push_frame;
@@ -103,7 +103,10 @@ impl Trainer {
         let mut rng = Rng::new(cfg.train.seed);
         let agents = Maddpg::new(&cfg.train, &mut rng)?;
         let icm = match cfg.train.algorithm {
-            Algorithm::MaddpgIcm => Some(Icm::new(&cfg.train.icm, &mut rng)?),
+            Algorithm::MaddpgIcm => {
+                let fast = cfg.train.engine == Engine::Fast && cfg.train.icm.fast_bonus;
+                Some(Icm::new(&cfg.train.icm, fast, &mut rng)?)
+            }
             _ => None,
         };
         // Drawn after everything else, so that runs without it keep their random stream.
@@ -566,6 +569,9 @@ impl Trainer {
         let mut tr = Trainer::new(snap.cfg.clone())?;
         crate::checkpoint::copy_tensors(&snap.tensors, &tr.named_vars())?;
         tr.agents.actors_changed();
+        if let Some(icm) = &tr.icm {
+            icm.params_changed();
+        }
         let st = &snap.state;
         let step_of = |name: &str| {
             st.opt_steps
@@ -611,6 +617,9 @@ impl Trainer {
         let loaded = crate::checkpoint::load_into(bytes, &self.named_vars()).map(|_| ());
         // Even a refused checkpoint may have been read in part: never act on stale weights.
         self.agents.actors_changed();
+        if let Some(icm) = &self.icm {
+            icm.params_changed();
+        }
         loaded
     }
 }

@@ -106,9 +106,9 @@ pub struct IcmConfig {
     /// Hidden width of the encoder, inverse and forward models; SPEC 4: 64.
     pub hidden: usize,
     /// With the fast engine, the per-step bonus on the hand-written passes (default true;
-    /// equal to candle's to float rounding, 4x less time per MADDPG-ICM run). The MADDPG-ICM
-    /// runs committed before it existed used candle's: `--set train.icm.fast_bonus=false` reruns
-    /// them as they ran.
+    /// equal to candle's to float rounding, about half the time per step: `maddpg-e bench`'s
+    /// `icm_bonus_us`). The MADDPG-ICM runs committed before it existed used candle's:
+    /// `--set train.icm.fast_bonus=false` reruns them as they ran.
     pub fast_bonus: bool,
 }
 

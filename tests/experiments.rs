@@ -550,7 +550,13 @@ fn bench_writes_every_key_as_json() {
             "batch {b}"
         );
     }
-    for k in ["env_steps_per_s", "act_us", "episode_ms"] {
+    for k in [
+        "env_steps_per_s",
+        "act_us",
+        "episode_ms",
+        "icm_bonus_us",
+        "icm_bonus_candle_us",
+    ] {
         assert!(printed[k].as_f64().unwrap() > 0.0, "{k}");
     }
     let r = cmd(&["bench", "--scale", "0"]).output().unwrap();

@@ -8,6 +8,9 @@
 //! | `update_rounds_per_s` | `{"1024": .., "256": ..}`: critics, actors and targets of all chasers, random batches |
 //! | `act_us` | one action for each of the three chasers (batch 1), microseconds |
 //! | `episode_ms` | one training episode of the `browser` preset after the warm-up, updates included |
+//! | `icm_bonus_us` | MADDPG-ICM's curiosity bonus of one step for the three chasers (fast engine), microseconds |
+//! | `icm_bonus_candle_us` | the same on candle (`train.icm.fast_bonus = false`), microseconds |
+//! | `icm_update_ms` | one update of the three curiosity modules at batch 1024 (candle), milliseconds |
 //!
 //! The clock is passed in (wasm32 has no `std::time::Instant`); `scale` multiplies every
 //! workload (1.0: a few seconds per part natively).
@@ -24,6 +27,7 @@ use serde_json::{json, Value};
 
 use crate::config::{Config, Start};
 use crate::error::Result;
+use crate::icm::Icm;
 use crate::maddpg::Maddpg;
 use crate::obs::{observe, OBS_DIM};
 use crate::replay::{Replay, Transition};
@@ -33,11 +37,14 @@ use crate::trainer::Trainer;
 use crate::world::N_CHASERS;
 
 /// The keys every benchmark file holds.
-pub const KEYS: [&str; 4] = [
+pub const KEYS: [&str; 7] = [
     "env_steps_per_s",
     "update_rounds_per_s",
     "act_us",
     "episode_ms",
+    "icm_bonus_us",
+    "icm_bonus_candle_us",
+    "icm_update_ms",
 ];
 
 /// The batch sizes whose update rounds are timed.
@@ -147,6 +154,26 @@ pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
     }
     let act_us = (clock() - t0) * 1e6 / calls as f64;
 
+    // The curiosity bonus of one step, computed at every environment step of MADDPG-ICM.
+    let mut icm = Icm::new(&cfg.train.icm, true, &mut rng)?;
+    let b = rb.sample(1, &mut rng);
+    let time_bonus = |bonus: &dyn Fn() -> Result<Vec<f32>>| -> Result<f64> {
+        let t0 = clock();
+        for _ in 0..calls {
+            bonus()?;
+        }
+        Ok((clock() - t0) * 1e6 / calls as f64)
+    };
+    let icm_bonus_us = time_bonus(&|| icm.bonus_fast(&b.obs, &b.act, &b.next_obs))?;
+    let icm_bonus_candle_us = time_bonus(&|| icm.bonus_candle(&b.obs, &b.act, &b.next_obs))?;
+    let updates = at_least(50.0 * scale, 2);
+    let batch = rb.sample(1024, &mut rng);
+    let t0 = clock();
+    for _ in 0..updates {
+        icm.update(&batch, cfg.train.grad_clip)?;
+    }
+    let icm_update_ms = (clock() - t0) * 1e3 / updates as f64;
+
     // One training episode of the browser preset, past the warm-up, updates included.
     let mut bcfg = Config::preset("browser")?;
     bcfg.train.episodes = 1_000_000;
@@ -166,6 +193,9 @@ pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
         "update_rounds_per_s": rounds,
         "act_us": act_us,
         "episode_ms": episode_ms,
+        "icm_bonus_us": icm_bonus_us,
+        "icm_bonus_candle_us": icm_bonus_candle_us,
+        "icm_update_ms": icm_update_ms,
         "workload": { "env_steps": steps, "act_calls": calls, "episodes": episodes, "scale": scale },
     }))
 }

@@ -6,10 +6,9 @@
 //! computed when the transition is collected and logged apart from the extrinsic reward.
 //!
 //! The bonus is computed at every environment step, where candle's cost per operation, not the
-//! arithmetic, sets the pace (MADDPG-ICM ran 4x slower than MADDPG). With the fast engine
-//! (`train.engine = fast`) it runs on [`crate::fastmlp`]'s one-row passes over a copy of the
-//! parameters read once after each change; the update stays on candle (tests/icm.rs checks that
-//! both bonuses agree).
+//! arithmetic, sets the pace. With the fast engine (`train.engine = fast`) it runs on
+//! [`crate::fastmlp`]'s one-row passes over a copy of the parameters read once after each change
+//! (tests/icm.rs checks that both bonuses agree); the update stays on candle.
 
 use candle_core::{Device, Tensor, Var, D};
 use candle_nn::{VarBuilder, VarMap};

@@ -174,8 +174,9 @@ bench: tools-rust
 	  "| rounds 1024", r(w["update_rounds_per_s"]["1024"], n["update_rounds_per_s"]["1024"]), \
 	  "| rounds 256", r(w["update_rounds_per_s"]["256"], n["update_rounds_per_s"]["256"]), \
 	  "| act", r(n["act_us"], w["act_us"]), "| episode", r(n["episode_ms"], w["episode_ms"])); \
-	  print("ICM bonus, fast/candle speed-up: native", r(n["icm_bonus_candle_us"], n["icm_bonus_us"]), \
-	  "| wasm", r(w["icm_bonus_candle_us"], w["icm_bonus_us"]))'
+	  print("ICM, fast/candle speed-up: bonus native", r(n["icm_bonus_candle_us"], n["icm_bonus_us"]), \
+	  "wasm", r(w["icm_bonus_candle_us"], w["icm_bonus_us"]), "| update native", \
+	  r(n["icm_update_candle_ms"], n["icm_update_ms"]), "wasm", r(w["icm_update_candle_ms"], w["icm_update_ms"]))'
 	@if $(BENCH_PYTHON) -c 'import torch' 2>/dev/null; then \
 	  $(BENCH_PYTHON) bench/torch_update.py $(BENCH_SCALE) target/bench/torch.json && \
 	  python3 -c 'import json; t = json.load(open("target/bench/torch.json")); \

@@ -105,11 +105,12 @@ pub struct IcmConfig {
     pub feature: usize,
     /// Hidden width of the encoder, inverse and forward models; SPEC 4: 64.
     pub hidden: usize,
-    /// With the fast engine, the per-step bonus on the hand-written passes (default true;
-    /// equal to candle's to float rounding, about half the time per step: `maddpg-e bench`'s
-    /// `icm_bonus_us`). The MADDPG-ICM runs committed before it existed used candle's:
-    /// `--set train.icm.fast_bonus=false` reruns them as they ran.
-    pub fast_bonus: bool,
+    /// With the fast engine, the module's per-step bonus and its update on the hand-written
+    /// passes (default true; equal to candle's to float rounding: `maddpg-e bench`'s
+    /// `icm_bonus_us` and `icm_update_ms` against their candle figures). The MADDPG-ICM runs
+    /// committed before it existed used candle's: `--set train.icm.fast=false` reruns them as
+    /// they ran.
+    pub fast: bool,
 }
 
 impl Default for IcmConfig {
@@ -120,7 +121,7 @@ impl Default for IcmConfig {
             lr: 1e-3,
             feature: 32,
             hidden: 64,
-            fast_bonus: true,
+            fast: true,
         }
     }
 }

@@ -1,6 +1,7 @@
-//! The curiosity module's two bonuses (candle's and the hand-written one-row passes of the fast
-//! engine) agree on random networks and inputs, before and after an update, and the trainer
-//! uses the fast one unless `train.icm.fast_bonus` is off.
+//! The curiosity module's two paths (candle's and the hand-written passes of the fast engine)
+//! agree: the bonus on random networks and inputs, before and after updates; the update's loss
+//! and parameters after several Adam steps. The trainer uses the fast path unless
+//! `train.icm.fast` is off.
 
 mod common;
 
@@ -58,14 +59,53 @@ fn the_fast_bonus_equals_candles_before_and_after_updates() {
 }
 
 #[test]
-fn the_trainer_uses_the_fast_bonus_unless_asked_not_to() {
+fn the_fast_update_equals_candles() {
+    // Two modules from the same seed, one stepped by each path on the same batches: losses and
+    // every parameter agree to float rounding after several Adam steps (clipping included:
+    // 0.05 is below the gradients' norms, 1e9 never clips).
+    for clip in [0.05, 1e9] {
+        let cfg = IcmConfig::default();
+        let mut fast = Icm::new(&cfg, true, &mut Rng::new(4)).unwrap();
+        let mut slow = Icm::new(&cfg, false, &mut Rng::new(4)).unwrap();
+        for round in 0..5 {
+            let b = common::random_batch(96, 20 + round, 4);
+            let (lf, ls) = (
+                fast.update(&b, clip).unwrap(),
+                slow.update(&b, clip).unwrap(),
+            );
+            assert!(
+                (lf - ls).abs() <= 1e-5 * ls.abs().max(1.0),
+                "round {round}: {lf} vs {ls}"
+            );
+        }
+        for ((name, x), (_, y)) in fast.named_vars().iter().zip(slow.named_vars().iter()) {
+            let x: Vec<f32> = x.as_tensor().flatten_all().unwrap().to_vec1().unwrap();
+            let y: Vec<f32> = y.as_tensor().flatten_all().unwrap().to_vec1().unwrap();
+            let worst = x
+                .iter()
+                .zip(&y)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0f32, f32::max);
+            assert!(worst <= 1e-5, "clip {clip}, {name}: differs by {worst}");
+        }
+        let b = common::random_batch(1, 99, 2);
+        assert_close(
+            &fast.bonus(&b.obs, &b.act, &b.next_obs).unwrap(),
+            &slow.bonus(&b.obs, &b.act, &b.next_obs).unwrap(),
+            "bonus after the updates",
+        );
+    }
+}
+
+#[test]
+fn the_trainer_uses_the_fast_path_unless_asked_not_to() {
     // One episode before any update: the logged bonus of the two ways agrees to rounding, and
     // differs in the last bits (were both candle's, they would be identical).
     let run = |fast: bool| {
         let mut cfg = Config::preset("browser").unwrap();
         cfg.train.algorithm = Algorithm::MaddpgIcm;
         cfg.train.episodes = 1;
-        cfg.train.icm.fast_bonus = fast;
+        cfg.train.icm.fast = fast;
         let mut tr = Trainer::new(cfg).unwrap();
         tr.run_episode().unwrap();
         let row = tr.take_rows().remove(0);
@@ -76,5 +116,5 @@ fn the_trainer_uses_the_fast_bonus_unless_asked_not_to() {
     assert!(candle > 0.0);
     assert!((fast - candle).abs() <= 1e-5 * candle, "{fast} vs {candle}");
     assert_ne!(fast, candle, "the fast bonus was not used");
-    assert!(Config::default().train.icm.fast_bonus);
+    assert!(Config::default().train.icm.fast);
 }

@@ -9,8 +9,9 @@
 //! | `act_us` | one action for each of the three chasers (batch 1), microseconds |
 //! | `episode_ms` | one training episode of the `browser` preset after the warm-up, updates included |
 //! | `icm_bonus_us` | MADDPG-ICM's curiosity bonus of one step for the three chasers (fast engine), microseconds |
-//! | `icm_bonus_candle_us` | the same on candle (`train.icm.fast_bonus = false`), microseconds |
-//! | `icm_update_ms` | one update of the three curiosity modules at batch 1024 (candle), milliseconds |
+//! | `icm_bonus_candle_us` | the same on candle (`train.icm.fast = false`), microseconds |
+//! | `icm_update_ms` | one update of the three curiosity modules at batch 1024 (fast engine), milliseconds |
+//! | `icm_update_candle_ms` | the same on candle, milliseconds |
 //!
 //! The clock is passed in (wasm32 has no `std::time::Instant`); `scale` multiplies every
 //! workload (1.0: a few seconds per part natively).
@@ -37,7 +38,7 @@ use crate::trainer::Trainer;
 use crate::world::N_CHASERS;
 
 /// The keys every benchmark file holds.
-pub const KEYS: [&str; 7] = [
+pub const KEYS: [&str; 8] = [
     "env_steps_per_s",
     "update_rounds_per_s",
     "act_us",
@@ -45,6 +46,7 @@ pub const KEYS: [&str; 7] = [
     "icm_bonus_us",
     "icm_bonus_candle_us",
     "icm_update_ms",
+    "icm_update_candle_ms",
 ];
 
 /// The batch sizes whose update rounds are timed.
@@ -168,11 +170,18 @@ pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
     let icm_bonus_candle_us = time_bonus(&|| icm.bonus_candle(&b.obs, &b.act, &b.next_obs))?;
     let updates = at_least(50.0 * scale, 2);
     let batch = rb.sample(1024, &mut rng);
-    let t0 = clock();
-    for _ in 0..updates {
-        icm.update(&batch, cfg.train.grad_clip)?;
-    }
-    let icm_update_ms = (clock() - t0) * 1e3 / updates as f64;
+    let mut time_update = |fast: bool| -> Result<f64> {
+        let t0 = clock();
+        for _ in 0..updates {
+            match fast {
+                true => icm.update_fast(&batch, cfg.train.grad_clip)?,
+                false => icm.update_candle(&batch, cfg.train.grad_clip)?,
+            };
+        }
+        Ok((clock() - t0) * 1e3 / updates as f64)
+    };
+    let icm_update_ms = time_update(true)?;
+    let icm_update_candle_ms = time_update(false)?;
 
     // One training episode of the browser preset, past the warm-up, updates included.
     let mut bcfg = Config::preset("browser")?;
@@ -196,6 +205,7 @@ pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
         "icm_bonus_us": icm_bonus_us,
         "icm_bonus_candle_us": icm_bonus_candle_us,
         "icm_update_ms": icm_update_ms,
+        "icm_update_candle_ms": icm_update_candle_ms,
         "workload": { "env_steps": steps, "act_calls": calls, "episodes": episodes, "scale": scale },
     }))
 }

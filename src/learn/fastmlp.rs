@@ -19,6 +19,8 @@
 //! assert_eq!(trace.output(), &[1.5, -0.5]);
 //! ```
 
+use candle_core::backprop::GradStore;
+use candle_core::{Device, Tensor};
 use candle_nn::VarMap;
 
 use crate::error::{Error, Result};
@@ -323,4 +325,31 @@ pub fn backward(
     s.give(dz);
     let grads = want_params.then_some(Grads { w: gw, b: gb });
     (grads, d_input)
+}
+
+/// Puts the gradients of each of `n = grads.len()` networks into `store` as the batched
+/// `[n, in, out]` / `[n, 1, out]` tensors of the variables `PREFIX.lK.*` in `vm`.
+pub fn store_grads(
+    store: &mut GradStore,
+    vm: &VarMap,
+    prefix: &str,
+    dims: &[usize],
+    grads: &[Grads],
+) -> Result<()> {
+    let n = grads.len();
+    let data = vm.data().lock().expect("var map lock");
+    let var = |name: String| {
+        data.get(&name)
+            .ok_or_else(|| Error::Checkpoint(format!("the network lacks {name}")))
+    };
+    for k in 0..dims.len() - 1 {
+        let (din, dout) = (dims[k], dims[k + 1]);
+        let w: Vec<f32> = grads.iter().flat_map(|g| g.w[k].iter().copied()).collect();
+        let b: Vec<f32> = grads.iter().flat_map(|g| g.b[k].iter().copied()).collect();
+        let wt = Tensor::from_vec(w, (n, din, dout), &Device::Cpu)?;
+        let bt = Tensor::from_vec(b, (n, 1, dout), &Device::Cpu)?;
+        store.insert(var(format!("{prefix}.l{k}.weight"))?.as_tensor(), wt);
+        store.insert(var(format!("{prefix}.l{k}.bias"))?.as_tensor(), bt);
+    }
+    Ok(())
 }

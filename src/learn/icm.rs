@@ -8,7 +8,8 @@
 //! The bonus is computed at every environment step, where candle's cost per operation, not the
 //! arithmetic, sets the pace. With the fast engine (`train.engine = fast`) it runs on
 //! [`crate::fastmlp`]'s one-row passes over a copy of the parameters read once after each change
-//! (tests/icm.rs checks that both bonuses agree); the update stays on candle.
+//! (tests/icm.rs checks that both agree); so does the update, whose candle graph at batch 1024
+//! made MADDPG-ICM runs 3-4x longer than MADDPG's.
 
 use candle_core::{Device, Tensor, Var, D};
 use candle_nn::{VarBuilder, VarMap};
@@ -17,12 +18,14 @@ use crate::adam::Adam;
 
 use crate::config::IcmConfig;
 use crate::error::Result;
-use crate::fastmlp::{forward, Layers, Scratch, View};
+use crate::fastmlp::Layers;
 use crate::nets::{clip_grad_norm, init_mlp, sorted_vars, BatchedMlp};
 use crate::obs::OBS_DIM;
 use crate::replay::{Batch, ACT_DIM};
 use crate::rng::Rng;
 use crate::world::N_CHASERS;
+
+mod fast;
 
 const N: usize = N_CHASERS;
 
@@ -35,14 +38,17 @@ pub struct Icm {
     forward: BatchedMlp,
     vars: Vec<Var>,
     pub opt: Adam,
-    /// The bonus on the hand-written passes (the fast engine).
+    /// The three networks' names and layer sizes: encoder, inverse model, forward model.
+    dims: [(&'static str, Vec<usize>); 3],
+    /// The bonus and the update on the hand-written passes ([`fast`]).
     fast: bool,
     /// The encoder's and the forward model's parameters for the fast bonus; `None` after a change.
     cache: std::cell::RefCell<Option<[Layers; 2]>>,
 }
 
 impl Icm {
-    /// Fresh modules drawn from `rng`; `fast`: the bonus on the hand-written passes.
+    /// Fresh modules drawn from `rng`; `fast`: the bonus and the update on the hand-written
+    /// passes.
     pub fn new(cfg: &IcmConfig, fast: bool, rng: &mut Rng) -> Result<Icm> {
         let (h, f) = (cfg.hidden, cfg.feature);
         let dims = [
@@ -65,6 +71,7 @@ impl Icm {
             opt: Adam::new(vars.clone(), cfg.lr)?,
             vars,
             vm,
+            dims,
             fast,
             cache: Default::default(),
         })
@@ -112,53 +119,16 @@ impl Icm {
         Ok((err * self.cfg.eta)?.flatten_all()?.to_vec1()?)
     }
 
-    /// [`Icm::bonus`] on the hand-written one-row passes: the same equation, per chaser.
-    pub fn bonus_fast(&self, obs: &[f32], act: &[f32], next: &[f32]) -> Result<Vec<f32>> {
-        let (h, f) = (self.cfg.hidden, self.cfg.feature);
-        let mut cache = self.cache.borrow_mut();
-        if cache.is_none() {
-            *cache = Some([
-                Layers::read(&self.vm, "icm.encoder", N, &[OBS_DIM, h, f])?,
-                Layers::read(&self.vm, "icm.forward", N, &[f + ACT_DIM, h, f])?,
-            ]);
-        }
-        let [encoder, model] = cache.as_ref().expect("filled above");
-        let mut s = Scratch::default();
-        let mut out = Vec::with_capacity(N);
-        let mut joint = vec![0f32; f + ACT_DIM];
-        for i in 0..N {
-            let at = |data| View {
-                data,
-                offset: i * OBS_DIM,
-                stride: OBS_DIM,
-            };
-            let phi = forward(encoder, i, at(obs), 1, &mut s);
-            let phi_next = forward(encoder, i, at(next), 1, &mut s);
-            joint[..f].copy_from_slice(phi.output());
-            joint[f..].copy_from_slice(&act[i * ACT_DIM..(i + 1) * ACT_DIM]);
-            let x = View {
-                data: &joint,
-                offset: 0,
-                stride: f + ACT_DIM,
-            };
-            let pred = forward(model, i, x, 1, &mut s);
-            // eta * 0.5 |f(phi(o), a) - phi(o')|^2
-            let sq: f32 = pred
-                .output()
-                .iter()
-                .zip(phi_next.output())
-                .map(|(p, q)| (p - q) * (p - q))
-                .sum();
-            out.push(sq * 0.5 * self.cfg.eta as f32);
-            for t in [phi, phi_next, pred] {
-                s.recycle(t);
-            }
-        }
-        Ok(out)
-    }
-
     /// One gradient step on a batch; returns the mean per-chaser loss.
     pub fn update(&mut self, b: &Batch, grad_clip: f64) -> Result<f64> {
+        if self.fast {
+            return self.update_fast(b, grad_clip);
+        }
+        self.update_candle(b, grad_clip)
+    }
+
+    /// [`Icm::update`] on candle.
+    pub fn update_candle(&mut self, b: &Batch, grad_clip: f64) -> Result<f64> {
         self.params_changed();
         let dev = &Device::Cpu;
         let bs = b.size;

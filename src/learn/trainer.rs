@@ -104,7 +104,7 @@ impl Trainer {
         let agents = Maddpg::new(&cfg.train, &mut rng)?;
         let icm = match cfg.train.algorithm {
             Algorithm::MaddpgIcm => {
-                let fast = cfg.train.engine == Engine::Fast && cfg.train.icm.fast_bonus;
+                let fast = cfg.train.engine == Engine::Fast && cfg.train.icm.fast;
                 Some(Icm::new(&cfg.train.icm, fast, &mut rng)?)
             }
             _ => None,

@@ -436,7 +436,7 @@ fn run(cmd: Command) -> Result<i32, Error> {
             } else {
                 let r = &v["update_rounds_per_s"];
                 println!(
-                    "env {:.0} steps/s; update rounds/s {:.1} (batch 1024), {:.1} (batch 256); act {:.1} us; browser episode {:.1} ms; ICM bonus {:.1} us ({:.1} us on candle), update {:.1} ms",
+                    "env {:.0} steps/s; update rounds/s {:.1} (batch 1024), {:.1} (batch 256); act {:.1} us; browser episode {:.1} ms; ICM bonus {:.1} us ({:.1} us on candle), update {:.1} ms ({:.1} ms on candle)",
                     v["env_steps_per_s"].as_f64().unwrap_or(f64::NAN),
                     r["1024"].as_f64().unwrap_or(f64::NAN),
                     r["256"].as_f64().unwrap_or(f64::NAN),
@@ -445,6 +445,7 @@ fn run(cmd: Command) -> Result<i32, Error> {
                     v["icm_bonus_us"].as_f64().unwrap_or(f64::NAN),
                     v["icm_bonus_candle_us"].as_f64().unwrap_or(f64::NAN),
                     v["icm_update_ms"].as_f64().unwrap_or(f64::NAN),
+                    v["icm_update_candle_ms"].as_f64().unwrap_or(f64::NAN),
                 );
             }
             Ok(0)

@@ -6,13 +6,13 @@
 //! bit for bit.
 
 use candle_core::backprop::GradStore;
-use candle_core::{Device, Tensor, Var};
+use candle_core::Var;
 use candle_nn::VarMap;
 
 use super::{actor_dims, critic_dims, grad_norm, Losses, Maddpg, N};
 use crate::adam::Adam;
-use crate::error::{Error, Result};
-use crate::fastmlp::{backward, forward, Grads, Layers, Scratch, View};
+use crate::error::Result;
+use crate::fastmlp::{backward, forward, store_grads, Grads, Layers, Scratch, View};
 use crate::nets::{clip_grad_norm, soft_update};
 use crate::obs::OBS_DIM;
 use crate::replay::{Batch, ACT_DIM};
@@ -34,32 +34,6 @@ fn rows(data: &[f32], stride: usize) -> View<'_> {
         offset: 0,
         stride,
     }
-}
-
-/// Puts each chaser's gradients into `store` as the batched `[N, in, out]` / `[N, 1, out]`
-/// tensors of the variables `PREFIX.lK.*` in `vm`.
-fn store_grads(
-    store: &mut GradStore,
-    vm: &VarMap,
-    prefix: &str,
-    dims: &[usize],
-    grads: &[Grads],
-) -> Result<()> {
-    let data = vm.data().lock().expect("var map lock");
-    let var = |name: String| {
-        data.get(&name)
-            .ok_or_else(|| Error::Checkpoint(format!("the network lacks {name}")))
-    };
-    for k in 0..dims.len() - 1 {
-        let (din, dout) = (dims[k], dims[k + 1]);
-        let w: Vec<f32> = grads.iter().flat_map(|g| g.w[k].iter().copied()).collect();
-        let b: Vec<f32> = grads.iter().flat_map(|g| g.b[k].iter().copied()).collect();
-        let wt = Tensor::from_vec(w, (N, din, dout), &Device::Cpu)?;
-        let bt = Tensor::from_vec(b, (N, 1, dout), &Device::Cpu)?;
-        store.insert(var(format!("{prefix}.l{k}.weight"))?.as_tensor(), wt);
-        store.insert(var(format!("{prefix}.l{k}.bias"))?.as_tensor(), bt);
-    }
-    Ok(())
 }
 
 /// One network kind's gradients: its variables and the per-chaser gradients of each of its

@@ -1,6 +1,10 @@
 //! The learned target (`task.target = learned`, src/learn/prey.rs): MPE's good-agent reward against
 //! hand-computed values, a short training run in which the prey learns and acts, resume from a
-//! snapshot, and a clear error where no trained target exists.
+//! snapshot, and a clear error where no trained target exists. Runs natively and under
+//! `wasm-pack test --node`.
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use glam::DVec2;
 use maddpg_e::config::{Config, TargetBehaviour};

@@ -13,14 +13,16 @@
 //! one batched tensor per layer, so each step above is a few tensor operations for all of them.
 
 use candle_core::{Device, Tensor, Var, D};
-use candle_nn::{VarBuilder, VarMap};
+use candle_nn::VarMap;
 
 use crate::adam::Adam;
 
 use crate::config::{Engine, TrainConfig};
 use crate::error::Result;
 use crate::fastmlp::{forward, Layers, Scratch, View};
-use crate::nets::{clip_grad_norm, init_mlp, soft_update, sorted_vars, BatchedMlp};
+use crate::nets::{
+    clip_grad_norm, copy_vars, init_mlp, mlp_in, soft_update, sorted_vars, BatchedMlp,
+};
 use crate::obs::OBS_DIM;
 use crate::replay::{Batch, ACT_DIM};
 use crate::rng::Rng;
@@ -117,21 +119,8 @@ pub fn critic_dims(hidden: usize) -> [usize; 4] {
     [N * (OBS_DIM + ACT_DIM), hidden, hidden, 1]
 }
 
-/// A copy of `vm`'s variables under the same names.
-fn copy_vars(vm: &VarMap) -> Result<VarMap> {
-    let out = VarMap::new();
-    {
-        let mut data = out.data().lock().expect("var map lock");
-        for (name, var) in sorted_vars(vm) {
-            data.insert(name, Var::from_tensor(&var.as_tensor().copy()?)?);
-        }
-    }
-    Ok(out)
-}
-
 fn mlp(vm: &VarMap, prefix: &str, dims: &[usize]) -> Result<BatchedMlp> {
-    let vb = VarBuilder::from_varmap(vm, candle_core::DType::F32, &Device::Cpu);
-    BatchedMlp::new(vb.pp(prefix), N, dims)
+    mlp_in(vm, prefix, N, dims)
 }
 
 impl Maddpg {

@@ -138,3 +138,21 @@ pub fn sorted_vars(vm: &VarMap) -> Vec<(String, Var)> {
     v.sort_by(|a, b| a.0.cmp(&b.0));
     v
 }
+
+/// A copy of `vm`'s variables under the same names (a target network's start).
+pub fn copy_vars(vm: &VarMap) -> Result<VarMap> {
+    let out = VarMap::new();
+    {
+        let mut data = out.data().lock().expect("var map lock");
+        for (name, var) in sorted_vars(vm) {
+            data.insert(name, Var::from_tensor(&var.as_tensor().copy()?)?);
+        }
+    }
+    Ok(out)
+}
+
+/// The `n` batched MLPs of widths `dims` whose variables `PREFIX.lK.*` live in `vm`.
+pub fn mlp_in(vm: &VarMap, prefix: &str, n: usize, dims: &[usize]) -> Result<BatchedMlp> {
+    let vb = VarBuilder::from_varmap(vm, DType::F32, &Device::Cpu);
+    BatchedMlp::new(vb.pp(prefix), n, dims)
+}

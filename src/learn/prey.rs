@@ -34,12 +34,14 @@
 //! ```
 
 use candle_core::{Device, Tensor, Var};
-use candle_nn::{VarBuilder, VarMap};
+use candle_nn::VarMap;
 
 use crate::adam::Adam;
 use crate::config::TrainConfig;
 use crate::error::{Error, Result};
-use crate::nets::{clip_grad_norm, init_mlp, soft_update, sorted_vars, BatchedMlp};
+use crate::nets::{
+    clip_grad_norm, copy_vars, init_mlp, mlp_in, soft_update, sorted_vars, BatchedMlp,
+};
 use crate::replay::ACT_DIM;
 use crate::rng::Rng;
 use crate::scenario::Scenario;
@@ -93,20 +95,8 @@ pub fn prey_reward(sc: &Scenario) -> f64 {
     -10.0 * caught as f64 - bound(me.pos.x.abs()) - bound(me.pos.y.abs())
 }
 
-fn copy_vars(vm: &VarMap) -> Result<VarMap> {
-    let out = VarMap::new();
-    {
-        let mut data = out.data().lock().expect("var map lock");
-        for (name, var) in sorted_vars(vm) {
-            data.insert(name, Var::from_tensor(&var.as_tensor().copy()?)?);
-        }
-    }
-    Ok(out)
-}
-
 fn mlp(vm: &VarMap, prefix: &str, dims: &[usize]) -> Result<BatchedMlp> {
-    let vb = VarBuilder::from_varmap(vm, candle_core::DType::F32, &Device::Cpu);
-    BatchedMlp::new(vb.pp(prefix), 1, dims)
+    mlp_in(vm, prefix, 1, dims)
 }
 
 fn vars(vm: &VarMap) -> Vec<Var> {

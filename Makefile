@@ -87,6 +87,8 @@ test-rust: tools-cluster
 	@# The committed ablation table is the one its script makes from the committed comparisons.
 	python3 results/ablations-table.py | diff results/ablations.md - \
 	  || { echo "results/ablations.md is stale: make ablations-table"; exit 1; }
+	python3 -c 'import sys; sys.exit(open("results/ablations.md").read() not in open("docs/RESULTS.md").read())' \
+	  || { echo "docs/RESULTS.md lacks results/ablations.md's table as it stands"; exit 1; }
 
 # compare --plan under GNU parallel and a one-node Slurm cluster started by the script (as root).
 test-cluster: tools-cluster

@@ -598,3 +598,34 @@ fn bench_runs_one_part_alone_on_either_engine() {
         assert_eq!(r.status.code(), Some(1), "{args:?}");
     }
 }
+
+#[test]
+fn eval_draws_the_first_episodes_paths() {
+    let dir = tmp("trajectory");
+    let base = dir.join("encircle");
+    let out = ok(cmd(&[
+        "eval",
+        "--policy",
+        "encircle",
+        "--experiment",
+        "fixed1",
+        "--episodes",
+        "1",
+        "--figure",
+        base.to_str().unwrap(),
+    ])
+    .output()
+    .unwrap());
+    let printed: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let svg = std::fs::read_to_string(base.with_extension("svg")).unwrap();
+    // The caption says what the evaluation counted: the one episode caught or not.
+    let caught = printed["success_rate"].as_f64().unwrap() == 1.0;
+    let want = if caught {
+        "target contained at step"
+    } else {
+        "not contained in 50 steps"
+    };
+    assert!(svg.contains(want), "{want} not in the figure");
+    assert!(svg.contains("encircle team, fixed1") && svg.contains("chaser 3"));
+    assert!(read(base.with_extension("png")).starts_with(b"\x89PNG"));
+}

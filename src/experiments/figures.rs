@@ -22,7 +22,7 @@ const FONT_PATHS: [&str; 3] = [
 ];
 
 /// Registers the font once; the error says how to get one.
-fn font() -> Result<()> {
+pub(crate) fn font() -> Result<()> {
     static DONE: OnceLock<std::result::Result<(), String>> = OnceLock::new();
     DONE.get_or_init(|| {
         let mut paths: Vec<PathBuf> = std::env::var_os("MADDPG_E_FONT")
@@ -50,7 +50,7 @@ fn colour(algorithm: &str) -> RGBColor {
     }
 }
 
-fn plot_err<E: std::fmt::Debug>(e: E) -> Error {
+pub(crate) fn plot_err<E: std::fmt::Debug>(e: E) -> Error {
     Error::Input(format!("cannot draw a figure: {e:?}"))
 }
 

@@ -1,6 +1,6 @@
 //! Experiments over many runs: per-run curves ([`curve`]), summaries over seeds ([`summary`]),
 //! the training benchmark ([`bench`]),
-//! and figures ([`figures`], native only).
+//! and figures ([`figures`] and one episode's paths, [`trajectory`]; native only).
 
 pub mod bench;
 pub mod curve;
@@ -8,3 +8,5 @@ pub mod curve;
 pub mod figures;
 pub mod reference;
 pub mod summary;
+#[cfg(not(target_arch = "wasm32"))]
+pub mod trajectory;

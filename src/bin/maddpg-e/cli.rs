@@ -111,6 +111,10 @@ enum Command {
         /// contain or touch; default: the model's config.
         #[arg(long)]
         criterion: Option<String>,
+        /// Also draw the first episode's paths (the paper's Figures 4 and 8) into FIGURE.svg
+        /// and FIGURE.png.
+        #[arg(long, value_name = "FIGURE")]
+        figure: Option<PathBuf>,
     },
     /// The training benchmark: env steps/s, update rounds/s at batch 1024 and 256, the actors'
     /// latency and one browser-preset episode (the same workload as the wasm build's).
@@ -337,7 +341,9 @@ fn run(cmd: Command) -> Result<i32, Error> {
             episodes,
             seed,
             criterion,
+            figure,
         } => {
+            let frames = figure.is_some();
             let (ev, cfg, what) = match (model, policy) {
                 (Some(model), _) => {
                     let bytes = std::fs::read(&model).map_err(|e| {
@@ -350,7 +356,7 @@ fn run(cmd: Command) -> Result<i32, Error> {
                     }
                     let mut tr = Trainer::new(cfg)?;
                     tr.load_checkpoint(&bytes)?;
-                    let ev = tr.evaluate(episodes, seed, false)?;
+                    let ev = tr.evaluate(episodes, seed, frames)?;
                     (ev, tr.cfg, ("model", model.display().to_string()))
                 }
                 (None, Some(name)) => {
@@ -364,13 +370,32 @@ fn run(cmd: Command) -> Result<i32, Error> {
                         cfg = cfg.set(s)?;
                     }
                     cfg.validate()?;
-                    let ev = maddpg_e::evaluate::evaluate(&cfg, episodes, seed, false, |sc, _| {
-                        Ok(policy.actions(sc))
-                    })?;
+                    let ev =
+                        maddpg_e::evaluate::evaluate(&cfg, episodes, seed, frames, |sc, _| {
+                            Ok(policy.actions(sc))
+                        })?;
                     (ev, cfg, ("policy", name))
                 }
                 (None, None) => unreachable!("clap requires --model or --policy"),
             };
+            if let Some(base) = &figure {
+                let title = match what.0 {
+                    "model" => format!(
+                        "{} seed {}, {experiment}, seed {seed}",
+                        cfg.train.algorithm.name(),
+                        cfg.train.seed
+                    ),
+                    _ => format!("{} team, {experiment}, seed {seed}", what.1),
+                };
+                for f in maddpg_e::experiments::trajectory::write(
+                    &ev.frames,
+                    cfg.world.arena_half,
+                    &title,
+                    base,
+                )? {
+                    eprintln!("eval: wrote {}", f.display());
+                }
+            }
             println!(
                 "{}",
                 serde_json::json!({

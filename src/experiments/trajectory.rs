@@ -1,0 +1,132 @@
+//! One greedy episode drawn as the paper's Figures 4 and 8 draw theirs: the arena, the two
+//! obstacles, and each chaser's and the target's path from its start (a ring) to where it stood
+//! when the episode ended (a disc of its radius), from the frames of [`crate::evaluate`]
+//! (`maddpg-e eval --figure`). Native only, like the other figures.
+
+use std::path::{Path, PathBuf};
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::figures::{font, plot_err};
+use crate::error::{Error, Result};
+use crate::frame::{entity_offset, header_offset, ENTITY_KINDS, FRAME_LEN};
+
+/// Chasers in three colours that are not the algorithms' (the figure shows one team).
+const CHASERS: [RGBColor; 3] = [
+    RGBColor(31, 95, 191),
+    RGBColor(230, 126, 34),
+    RGBColor(142, 68, 173),
+];
+const TARGET: RGBColor = RGBColor(192, 57, 43);
+
+/// A circle of radius `r` around `(x, y)` in data coordinates, as a polygon.
+fn disc(x: f64, y: f64, r: f64) -> Vec<(f64, f64)> {
+    (0..48)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / 48.0;
+            (x + r * a.cos(), y + r * a.sin())
+        })
+        .collect()
+}
+
+fn draw<DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    frames: &[f32],
+    half: f64,
+    title: &str,
+) -> Result<()> {
+    let n = frames.len() / FRAME_LEN;
+    let at = |f: usize, k: usize| frames[f * FRAME_LEN + k] as f64;
+    let field = |e: usize, name: &str| entity_offset(e, name).expect("a frame field");
+    let last = n - 1;
+    let steps = at(last, header_offset("step").expect("a header field")) as usize;
+    let caught = at(last, header_offset("terminated").expect("a header field")) > 0.5;
+    let outcome = match caught {
+        true => format!("target contained at step {steps}"),
+        false => format!("not contained in {steps} steps"),
+    };
+    let mut chart = ChartBuilder::on(root)
+        .caption(format!("{title}: {outcome}"), ("sans-serif", 18))
+        .margin(10)
+        .x_label_area_size(30)
+        .y_label_area_size(40)
+        .build_cartesian_2d(-half..half, -half..half)
+        .map_err(plot_err)?;
+    chart.configure_mesh().draw().map_err(plot_err)?;
+    for (e, kind) in ENTITY_KINDS.iter().enumerate() {
+        let (x, y, r) = (field(e, "x"), field(e, "y"), field(e, "radius"));
+        let colour = match (*kind, e) {
+            ("chaser", i) => CHASERS[i % CHASERS.len()],
+            ("target", _) => TARGET,
+            _ => RGBColor(120, 120, 120),
+        };
+        if *kind == "obstacle" {
+            let shape = disc(at(0, x), at(0, y), at(0, r));
+            chart
+                .draw_series(std::iter::once(Polygon::new(
+                    shape,
+                    colour.mix(0.5).filled(),
+                )))
+                .map_err(plot_err)?;
+            continue;
+        }
+        let path: Vec<(f64, f64)> = (0..n).map(|f| (at(f, x), at(f, y))).collect();
+        let label = match *kind {
+            "chaser" => format!("chaser {}", e + 1),
+            _ => "target".to_string(),
+        };
+        chart
+            .draw_series(LineSeries::new(path, colour.stroke_width(2)))
+            .map_err(plot_err)?
+            .label(label)
+            .legend(move |(px, py)| PathElement::new([(px, py), (px + 20, py)], colour));
+        let start = disc(at(0, x), at(0, y), at(0, r));
+        let mut ring = start.clone();
+        ring.push(start[0]);
+        chart
+            .draw_series(std::iter::once(PathElement::new(
+                ring,
+                colour.stroke_width(2),
+            )))
+            .map_err(plot_err)?;
+        let end = disc(at(last, x), at(last, y), at(last, r));
+        chart
+            .draw_series(std::iter::once(Polygon::new(end, colour.mix(0.8).filled())))
+            .map_err(plot_err)?;
+    }
+    chart
+        .configure_series_labels()
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK)
+        .position(SeriesLabelPosition::UpperRight)
+        .draw()
+        .map_err(plot_err)?;
+    Ok(())
+}
+
+/// Writes `base.svg` and `base.png` of the episode in `frames` (one episode's frames, start
+/// included, as [`crate::evaluate::Evaluation::frames`] holds them); returns the files.
+pub fn write(frames: &[f32], arena_half: f64, title: &str, base: &Path) -> Result<Vec<PathBuf>> {
+    if frames.len() < FRAME_LEN || frames.len() % FRAME_LEN != 0 {
+        return Err(Error::Input(format!(
+            "a trajectory needs whole frames of {FRAME_LEN} floats, got {}",
+            frames.len()
+        )));
+    }
+    font()?;
+    let (svg, png) = (base.with_extension("svg"), base.with_extension("png"));
+    {
+        let root = SVGBackend::new(&svg, (640, 640)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_err)?;
+        draw(&root, frames, arena_half, title)?;
+        root.present().map_err(plot_err)?;
+    }
+    {
+        let root = BitMapBackend::new(&png, (640, 640)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_err)?;
+        draw(&root, frames, arena_half, title)?;
+        root.present().map_err(plot_err)?;
+    }
+    Ok(vec![svg, png])
+}

@@ -514,8 +514,8 @@ fn eval_plays_a_scripted_team_and_refuses_bad_policies_in_one_line() {
     assert!((0.0..=1.0).contains(&v["success_rate"].as_f64().unwrap()));
     for (args, want) in [
         (
-            vec!["eval", "--policy", "rush"],
-            "--policy = rush is not one of greedy, encircle",
+            vec!["eval", "--policy", "swarm"],
+            "--policy = swarm is not one of greedy, encircle, nearest",
         ),
         (vec!["eval", "--experiment", "fixed1"], "--model"),
     ] {

@@ -123,10 +123,29 @@ fn encircle_brakes_to_land_on_the_target() {
 }
 
 #[test]
+fn nearest_sends_the_nearest_chaser_and_the_others_stand() {
+    // Chaser 1 is nearest: it is the catcher; the two others stand (goal: where they are).
+    let v = DVec2::new;
+    let sc = at(
+        [v(-0.6, 0.0), v(0.2, 0.0), v(0.0, -0.7)],
+        v(0.5, 0.0),
+        [0.0; 4],
+    );
+    let (goals, catcher) = Policy::Nearest.goals(&sc);
+    assert_eq!(catcher, Some(1));
+    assert_eq!(goals[0], sc.world.movers[0].pos);
+    assert_eq!(goals[2], sc.world.movers[2].pos);
+    // At rest with the goal where they stand, the holders ask for no speed; the catcher does.
+    let a = Policy::Nearest.actions(&sc);
+    assert!(a[0][1] <= 0.0 && a[2][1] <= 0.0, "{a:?}");
+    assert!(a[1][1] > 0.0, "the catcher moves: {:?}", a[1]);
+}
+
+#[test]
 fn unknown_policies_are_refused_by_name() {
-    let err = Policy::parse("rush").unwrap_err().to_string();
+    let err = Policy::parse("swarm").unwrap_err().to_string();
     assert!(
-        err.contains("--policy = rush is not one of greedy, encircle"),
+        err.contains("--policy = swarm is not one of greedy, encircle, nearest"),
         "{err}"
     );
 }
@@ -147,10 +166,12 @@ fn greedy_rushes_fixed1_under_touch_and_the_evaluation_counts_team_catches() {
 
 #[cfg(not(target_arch = "wasm32"))] // 18,000 episodes: natively only
 #[test]
-fn the_calibrated_task_needs_the_team() {
+fn the_calibrated_task_defeats_greedy_and_not_encircle() {
     // The calibration's goal (README, "A task that needs the team"), measured as in the README's
     // table (seeds 1-3, 1,000 episodes each, pooled): under eq. 15 the greedy team succeeds in
-    // at most 20 % of episodes on every start, the encircling script in at least 60 %.
+    // at most 20 % of episodes on every start, the encircling script in at least 60 %. (That
+    // goal does not make the task need the team: the `nearest` script, one chaser going in while the others stand,
+    // does about as well as `encircle`; README, the same section.)
     for start in [Start::Fixed1, Start::Fixed2, Start::Random] {
         let mut cfg = Config::default();
         cfg.task.start = start;

@@ -1,6 +1,10 @@
 //! Scripted reference teams, so that the task can be judged without learning:
 //!
 //! - `greedy`: every chaser heads straight for the target at full speed;
+//! - `nearest`: whichever chaser is nearest the target goes in (as `encircle`'s catcher does)
+//!   while the other two stand where they are and keep clear of it: no formation at all, only
+//!   chasers that stand in the target's way. A check of the calibration (README, "A task that
+//!   needs the team"): it contains the target about as often as `encircle`;
 //! - `encircle`: the paper's "encircling strategy". The chasers take stations 120 degrees apart
 //!   on a ring around the target, one on the side it would escape to (away from the chasers'
 //!   centroid), each station assigned to the chaser that makes the total way shortest. Once the
@@ -52,16 +56,18 @@ const OBSTACLE_GAP: f64 = 0.12;
 pub enum Policy {
     Greedy,
     Encircle,
+    Nearest,
 }
 
 impl Policy {
-    /// Parses `greedy` or `encircle`.
+    /// Parses `greedy`, `encircle` or `nearest`.
     pub fn parse(name: &str) -> Result<Policy> {
         match name {
             "greedy" => Ok(Policy::Greedy),
             "encircle" => Ok(Policy::Encircle),
+            "nearest" => Ok(Policy::Nearest),
             other => Err(Error::Input(format!(
-                "--policy = {other} is not one of greedy, encircle"
+                "--policy = {other} is not one of greedy, encircle, nearest"
             ))),
         }
     }
@@ -71,6 +77,20 @@ impl Policy {
         match self {
             Policy::Greedy => ([sc.world.movers[TARGET].pos; N_CHASERS], None),
             Policy::Encircle => encircle_goals(sc),
+            Policy::Nearest => {
+                let t = sc.world.movers[TARGET].pos;
+                let nearest = (0..N_CHASERS)
+                    .min_by(|&a, &b| {
+                        let d = |i: usize| sc.world.movers[i].pos.distance(t);
+                        d(a).total_cmp(&d(b))
+                    })
+                    .expect("three chasers");
+                // The others' goal is where they stand: they brake and keep clear.
+                (
+                    std::array::from_fn(|i| sc.world.movers[i].pos),
+                    Some(nearest),
+                )
+            }
         }
     }
 

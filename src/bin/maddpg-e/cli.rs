@@ -93,7 +93,8 @@ enum Command {
     Eval {
         #[arg(long, required_unless_present = "policy", conflicts_with = "policy")]
         model: Option<PathBuf>,
-        /// A scripted team instead of a model: greedy (straight at the target) or encircle.
+        /// A scripted team instead of a model: greedy (straight at the target), encircle, or nearest
+        /// (the nearest chaser goes in, the others stand).
         #[arg(long)]
         policy: Option<String>,
         /// With --policy: the preset whose task is played (paper or browser).

@@ -109,7 +109,9 @@ pub struct IcmConfig {
     /// passes (default true; equal to candle's to float rounding: `maddpg-e bench`'s
     /// `icm_bonus_us` and `icm_update_ms` against their candle figures). The MADDPG-ICM runs
     /// committed before it existed used candle's: `--set train.icm.fast=false` reruns them as
-    /// they ran.
+    /// they ran. (`fast_bonus`, its name for a few commits, is read as this field: one
+    /// committed comparison, `results/ablation-phi0`, was planned under it.)
+    #[serde(alias = "fast_bonus")]
     pub fast: bool,
 }
 
@@ -676,7 +678,16 @@ impl Config {
     /// This config with the fields named in `text` (JSON) replaced, then validated. Unknown
     /// fields and wrong types are refused with their path.
     pub fn merge_json(&self, text: &str) -> Result<Config> {
-        let patch: serde_json::Value = from_json_with_path(text, Error::Config)?;
+        let mut patch: serde_json::Value = from_json_with_path(text, Error::Config)?;
+        // A field's former name merges as the field (see `IcmConfig::fast`).
+        if let Some(icm) = patch
+            .pointer_mut("/train/icm")
+            .and_then(|v| v.as_object_mut())
+        {
+            if let Some(v) = icm.remove("fast_bonus") {
+                icm.entry("fast").or_insert(v);
+            }
+        }
         let mut base = serde_json::to_value(self).expect("a config serialises");
         merge(&mut base, patch);
         let cfg: Config = from_json_with_path(&base.to_string(), Error::Config)?;

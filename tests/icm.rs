@@ -117,4 +117,20 @@ fn the_trainer_uses_the_fast_path_unless_asked_not_to() {
     assert!((fast - candle).abs() <= 1e-5 * candle, "{fast} vs {candle}");
     assert_ne!(fast, candle, "the fast bonus was not used");
     assert!(Config::default().train.icm.fast);
+    // Its first name still reads (a committed comparison's config uses it), merged or whole.
+    let cfg = Config::default().set("train.icm.fast_bonus=false").unwrap();
+    assert!(!cfg.train.icm.fast);
+    let mut whole = serde_json::to_value(Config::default()).unwrap();
+    let icm = whole["train"]["icm"].as_object_mut().unwrap();
+    icm.remove("fast");
+    icm.insert("fast_bonus".into(), false.into());
+    let direct: Config = serde_json::from_value(whole.clone()).unwrap();
+    assert!(!direct.train.icm.fast);
+    assert!(
+        !Config::from_json(&whole.to_string())
+            .unwrap()
+            .train
+            .icm
+            .fast
+    );
 }

@@ -175,12 +175,14 @@ impl Prey {
         next: &[f32; PREY_OBS_DIM],
         terminated: bool,
     ) {
-        let mut rec = Vec::with_capacity(REC);
-        rec.extend_from_slice(obs);
-        rec.extend_from_slice(&act);
-        rec.push(rew as f32);
-        rec.extend_from_slice(next);
-        rec.push(terminated as u8 as f32);
+        // One record on the stack: this runs at every environment step.
+        let d = PREY_OBS_DIM;
+        let mut rec = [0f32; REC];
+        rec[..d].copy_from_slice(obs);
+        rec[d..d + ACT_DIM].copy_from_slice(&act);
+        rec[d + ACT_DIM] = rew as f32;
+        rec[d + ACT_DIM + 1..REC - 1].copy_from_slice(next);
+        rec[REC - 1] = terminated as u8 as f32;
         if self.len() < self.cfg.replay_capacity {
             self.replay.extend_from_slice(&rec);
         } else {

@@ -565,7 +565,7 @@ impl Trainer {
     /// A trainer restored from [`Trainer::snapshot`] bytes: it continues exactly where the
     /// snapshotted one stood. A corrupt or mismatched snapshot is an error.
     pub fn restore(bytes: &[u8]) -> Result<Trainer> {
-        let snap = crate::snapshot::from_bytes(bytes)?;
+        let mut snap = crate::snapshot::from_bytes(bytes)?;
         let mut tr = Trainer::new(snap.cfg.clone())?;
         crate::checkpoint::copy_tensors(&snap.tensors, &tr.named_vars())?;
         tr.agents.actors_changed();
@@ -596,7 +596,7 @@ impl Trainer {
             ] {
                 opt.restore(&snap.moments(name)?, step_of(name)?)?;
             }
-            let data = snap.prey_replay.clone().ok_or_else(|| {
+            let data = snap.prey_replay.take().ok_or_else(|| {
                 crate::Error::Checkpoint("no replay buffer for the learned target".into())
             })?;
             prey.restore_replay(data, st.prey_replay_next)?;

@@ -308,8 +308,24 @@ pub struct WorldConfig {
     pub target: BodySpec,
     /// Obstacle radius; MPE simple_tag's landmarks, 0.2.
     pub obstacle_radius: f64,
+    /// Number of chasers, 2 to 8 ([`crate::world::MAX_CHASERS`]); the paper's 3 (Table 3).
+    pub chasers: usize,
+    /// Number of obstacles, 0 to 8 ([`crate::world::MAX_OBSTACLES`]); the paper's 2 (Table 3).
+    /// Other counts than the paper's 3 and 2 need `task.start = "random"`: Table 3 places
+    /// exactly those.
+    pub obstacles: usize,
     /// Constants of the `mpe` dynamics.
     pub mpe: MpeConfig,
+}
+
+impl WorldConfig {
+    /// How many of each body.
+    pub fn team(&self) -> crate::world::Team {
+        crate::world::Team {
+            chasers: self.chasers,
+            obstacles: self.obstacles,
+        }
+    }
 }
 
 impl Default for WorldConfig {
@@ -331,6 +347,8 @@ impl Default for WorldConfig {
                 turn_rate: 6.0,
             },
             obstacle_radius: 0.2,
+            chasers: 3,
+            obstacles: 2,
             mpe: MpeConfig::default(),
         }
     }
@@ -747,6 +765,22 @@ impl Config {
         w.chaser.check(c, "world.chaser");
         w.target.check(c, "world.target");
         c.range("world.obstacle_radius", w.obstacle_radius, 0.0, 0.5, true);
+        c.count("world.chasers", w.chasers, 2, crate::world::MAX_CHASERS);
+        c.count(
+            "world.obstacles",
+            w.obstacles,
+            0,
+            crate::world::MAX_OBSTACLES,
+        );
+        c.require(
+            self.task.start == Start::Random || (w.chasers == 3 && w.obstacles == 2),
+            format!(
+                "task.start = {} places Table 3's 3 chasers and 2 obstacles; world.chasers = {} and world.obstacles = {} need task.start = random",
+                self.task.start.name(),
+                w.chasers,
+                w.obstacles
+            ),
+        );
         c.range("world.mpe.damping", w.mpe.damping, 0.0, 0.99, false);
         c.range(
             "world.mpe.contact_force",

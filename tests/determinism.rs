@@ -4,7 +4,10 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use maddpg_e::config::{Config, Dynamics, Start, TargetBehaviour};
-use maddpg_e::obs::{observe, OBS_DIM};
+use maddpg_e::obs::observe;
+
+/// One chaser's observation in the paper's world.
+const OBS_DIM: usize = 18;
 use maddpg_e::rng::Rng;
 use maddpg_e::scenario::Scenario;
 
@@ -17,7 +20,8 @@ fn trajectory(cfg: &Config, seed: u64, episodes: usize) -> Vec<f64> {
     for _ in 0..episodes {
         sc.reset(&mut rng);
         loop {
-            let a = std::array::from_fn(|_| [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)]);
+            let a: [[f64; 2]; 3] =
+                std::array::from_fn(|_| [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)]);
             let out = sc.step(&a, None, &mut rng);
             observe(&sc, &mut obs);
             trace.extend(sc.world.movers.iter().flat_map(|m| [m.pos.x, m.pos.y]));
@@ -99,9 +103,9 @@ fn evading_target_flees_and_outruns_a_lone_chaser() {
     cfg.task.criterion = maddpg_e::config::Criterion::Touch;
     let v = glam::DVec2::new;
     let start = maddpg_e::scenario::StartState {
-        chasers: [v(-0.5, 0.0), v(-0.9, 0.9), v(-0.9, -0.9)],
+        chasers: vec![v(-0.5, 0.0), v(-0.9, 0.9), v(-0.9, -0.9)],
         target: v(0.0, 0.0),
-        obstacles: [v(0.5, 0.5), v(0.4, -0.5)],
+        obstacles: vec![v(0.5, 0.5), v(0.4, -0.5)],
     };
     for seed in 0..5 {
         let mut rng = Rng::new(seed);
@@ -139,9 +143,9 @@ fn evading_target_stands_only_when_hemmed_in() {
     let step_target = |chasers: [glam::DVec2; 3]| {
         let mut sc = maddpg_e::scenario::Scenario::new(&cfg);
         let start = maddpg_e::scenario::StartState {
-            chasers,
+            chasers: chasers.to_vec(),
             target: v(0.0, 0.0),
-            obstacles,
+            obstacles: obstacles.to_vec(),
         };
         sc.reset_to(&start, &[0.0; 4]);
         sc.world.movers[3].speed = 1.0;

@@ -108,8 +108,8 @@ fn update_rounds_equal_candles() {
         critic_lr: 1e-6,
         ..TrainConfig::default()
     };
-    let mut slow = Maddpg::new(&cfg, &mut Rng::new(9)).unwrap();
-    let mut fast = Maddpg::new(&cfg, &mut Rng::new(9)).unwrap();
+    let mut slow = Maddpg::new(&cfg, maddpg_e::world::Team::default(), &mut Rng::new(9)).unwrap();
+    let mut fast = Maddpg::new(&cfg, maddpg_e::world::Team::default(), &mut Rng::new(9)).unwrap();
     let mut rng = Rng::new(0); // draws nothing: no target smoothing
     for round in 0..5 {
         let b = batch(97, 20 + round);
@@ -164,8 +164,18 @@ fn actions_equal_candles_and_follow_updates_and_loaded_weights() {
         engine: Engine::Candle,
         ..TrainConfig::default()
     };
-    let mut fast = Maddpg::new(&fast_cfg, &mut Rng::new(3)).unwrap();
-    let mut slow = Maddpg::new(&candle_cfg, &mut Rng::new(3)).unwrap();
+    let mut fast = Maddpg::new(
+        &fast_cfg,
+        maddpg_e::world::Team::default(),
+        &mut Rng::new(3),
+    )
+    .unwrap();
+    let mut slow = Maddpg::new(
+        &candle_cfg,
+        maddpg_e::world::Team::default(),
+        &mut Rng::new(3),
+    )
+    .unwrap();
     let b = batch(64, 1);
     let obs = &b.obs[..common::OBS];
     let same = |f: &Maddpg, s: &Maddpg| {

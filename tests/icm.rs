@@ -27,7 +27,13 @@ fn the_fast_bonus_equals_candles_before_and_after_updates() {
         eta: 0.7, // not 1, so that the scale is checked too
         ..IcmConfig::default()
     };
-    let mut icm = Icm::new(&cfg, true, &mut Rng::new(3)).unwrap();
+    let mut icm = Icm::new(
+        &cfg,
+        maddpg_e::world::Team::default(),
+        true,
+        &mut Rng::new(3),
+    )
+    .unwrap();
     let mut rng = Rng::new(9);
     let (mut o, mut a, mut n) = (
         vec![0f32; common::OBS],
@@ -65,8 +71,20 @@ fn the_fast_update_equals_candles() {
     // 0.05 is below the gradients' norms, 1e9 never clips).
     for clip in [0.05, 1e9] {
         let cfg = IcmConfig::default();
-        let mut fast = Icm::new(&cfg, true, &mut Rng::new(4)).unwrap();
-        let mut slow = Icm::new(&cfg, false, &mut Rng::new(4)).unwrap();
+        let mut fast = Icm::new(
+            &cfg,
+            maddpg_e::world::Team::default(),
+            true,
+            &mut Rng::new(4),
+        )
+        .unwrap();
+        let mut slow = Icm::new(
+            &cfg,
+            maddpg_e::world::Team::default(),
+            false,
+            &mut Rng::new(4),
+        )
+        .unwrap();
         for round in 0..5 {
             let b = common::random_batch(96, 20 + round, 4);
             let (lf, ls) = (

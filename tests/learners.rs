@@ -18,7 +18,7 @@ const OBS: usize = 3 * 18;
 /// A seeded batch of random transitions with the given reward and terminal flag.
 fn batch(size: usize, reward: f32, terminated: bool, seed: u64) -> Batch {
     let mut rng = Rng::new(seed);
-    let mut rb = Replay::new(size);
+    let mut rb = Replay::new(size, maddpg_e::world::Team::default());
     let (mut o, mut a, mut n) = (vec![0f32; OBS], vec![0f32; 6], vec![0f32; OBS]);
     for _ in 0..size {
         rng.fill_uniform(&mut o, 1.0);
@@ -45,7 +45,12 @@ fn small_train() -> TrainConfig {
 
 #[test]
 fn critic_loss_falls_on_a_fixed_batch() {
-    let mut m = Maddpg::new(&small_train(), &mut Rng::new(1)).unwrap();
+    let mut m = Maddpg::new(
+        &small_train(),
+        maddpg_e::world::Team::default(),
+        &mut Rng::new(1),
+    )
+    .unwrap();
     let b = batch(64, 1.0, false, 2);
     let first = m.update(&b).unwrap().critic;
     let mut last = first;
@@ -60,7 +65,12 @@ fn critic_loss_falls_on_a_fixed_batch() {
 
 #[test]
 fn update_diagnostics_are_the_batch_q_the_reward_scale_and_raw_gradient_norms() {
-    let mut m = Maddpg::new(&small_train(), &mut Rng::new(1)).unwrap();
+    let mut m = Maddpg::new(
+        &small_train(),
+        maddpg_e::world::Team::default(),
+        &mut Rng::new(1),
+    )
+    .unwrap();
     let b = batch(64, -2.5, false, 2);
     let q = m.q_values(&b).unwrap();
     let want_q = q.iter().flatten().map(|&x| x as f64).sum::<f64>() / (3.0 * 64.0);
@@ -90,7 +100,7 @@ fn terminated_masks_the_bootstrap_and_truncation_does_not() {
         ..TrainConfig::default()
     };
     let mean_q = |terminated: bool| {
-        let mut m = Maddpg::new(&cfg, &mut Rng::new(3)).unwrap();
+        let mut m = Maddpg::new(&cfg, maddpg_e::world::Team::default(), &mut Rng::new(3)).unwrap();
         let b = batch(64, 1.0, terminated, 4);
         for _ in 0..300 {
             m.update(&b).unwrap();

@@ -8,7 +8,10 @@ use glam::DVec2;
 use maddpg_e::config::{Config, Criterion, TargetBehaviour};
 use maddpg_e::rng::Rng;
 use maddpg_e::scenario::{Scenario, StartState, StepOutcome};
-use maddpg_e::world::{wrap_angle, World, TARGET};
+use maddpg_e::world::{wrap_angle, World};
+
+/// The target's index in the paper's world (3 chasers, then the target).
+const TARGET: usize = 3;
 
 const EPS: f64 = 1e-12;
 
@@ -29,9 +32,9 @@ fn scene(
     let mut sc = Scenario::new(&cfg);
     sc.reset_to(
         &StartState {
-            chasers,
+            chasers: chasers.to_vec(),
             target,
-            obstacles,
+            obstacles: obstacles.to_vec(),
         },
         &[0.0; 4],
     );
@@ -54,7 +57,7 @@ fn still(sc: &mut Scenario) -> StepOutcome {
 #[test]
 fn eq4_turns_accelerates_and_moves_along_the_new_heading() {
     let mut w = World::new(Config::default().world);
-    w.obstacles = far_obstacles();
+    w.obstacles = far_obstacles().to_vec();
     w.place_mover(0, v(0.0, 0.0), 0.0, 0.0);
     w.step(&[[1.0, 1.0], [0.0, 0.0], [0.0, 0.0], [0.0, 0.0]]);
     let m = w.movers[0];
@@ -70,7 +73,7 @@ fn eq4_turns_accelerates_and_moves_along_the_new_heading() {
 #[test]
 fn eq4_clamps_speed_to_zero_and_max_and_wraps_heading() {
     let mut w = World::new(Config::default().world);
-    w.obstacles = far_obstacles();
+    w.obstacles = far_obstacles().to_vec();
     w.place_mover(0, v(-0.5, 0.0), 0.0, 0.0);
     // Full throttle: 0.3, 0.6, 0.9, then clamped at max_speed 1.0.
     for expect in [0.3, 0.6, 0.9, 1.0, 1.0] {
@@ -151,7 +154,7 @@ fn r3_penalises_each_overlapping_pair_by_inverse_distance() {
     assert!((out.rewards[1].crowd + 1.894_427_190_999_916).abs() < 1e-12);
     // chaser 2: -0.1 (1/0.05 + 1/sqrt(0.0125)) = -2.894427191
     assert!((out.rewards[2].crowd + 2.894_427_190_999_916).abs() < 1e-12);
-    assert!(out.fear.iter().all(|&f| f));
+    assert!(out.fear[..3].iter().all(|&f| f));
     // Coincident centres stay finite: 1 / max(0, 0.01) = 100, times lambda 0.1 = 10 per pair.
     let mut sc = scene(
         [v(0.3, 0.3), v(0.3, 0.3), v(-0.3, 0.0)],
@@ -190,24 +193,24 @@ fn eq15_contain_needs_the_target_inside_and_no_overlap() {
         Criterion::Contain,
     );
     let out = still(&mut sc);
-    assert_eq!(out.searched, [true, false, false]);
+    assert_eq!(out.searched[..3], [true, false, false]);
     assert_eq!(out.rewards[0].search, 10.0);
     assert!(out.terminated && !out.truncated);
     // 0.03 away: not contained, but touching (0.03 <= 0.125).
     let chasers = [v(0.53, 0.0), v(0.0, 0.5), v(0.0, -0.5)];
     let out = still_near(chasers, target, Criterion::Contain);
-    assert_eq!(out.searched, [false; 3]);
+    assert_eq!(out.searched[..3], [false; 3]);
     assert!(!out.terminated);
     let out = still_near(chasers, target, Criterion::Touch);
-    assert_eq!(out.searched, [true, false, false]);
+    assert_eq!(out.searched[..3], [true, false, false]);
     // Touch ends at 0.125: 0.13 away is no success.
     let chasers = [v(0.63, 0.0), v(0.0, 0.5), v(0.0, -0.5)];
     let out = still_near(chasers, target, Criterion::Touch);
-    assert_eq!(out.searched, [false; 3]);
+    assert_eq!(out.searched[..3], [false; 3]);
     // Contained, but overlapping chaser 1 (0.1 apart < 0.15): eq. 15 fails.
     let chasers = [v(0.52, 0.0), v(0.52, 0.1), v(0.0, -0.5)];
     let out = still_near(chasers, target, Criterion::Contain);
-    assert_eq!(out.searched, [false; 3]);
+    assert_eq!(out.searched[..3], [false; 3]);
 }
 
 #[test]
@@ -257,7 +260,7 @@ fn the_tally_keeps_the_closest_approach_and_the_blocked_steps() {
     let mut sc = scene(chasers, v(0.0, 0.0), far_obstacles(), Criterion::Contain);
     let out = still(&mut sc);
     assert!(!out.terminated);
-    assert_eq!(out.blocked, [true, false, false]);
+    assert_eq!(out.blocked[..3], [true, false, false]);
     assert_eq!(sc.tally.blocked, 1);
     assert!(
         (sc.tally.closest - 0.01).abs() < 1e-12,
@@ -266,5 +269,5 @@ fn the_tally_keeps_the_closest_approach_and_the_blocked_steps() {
     );
     let out = still_near(chasers, v(0.0, 0.0), Criterion::Touch);
     assert!(out.terminated);
-    assert_eq!(out.blocked, [false; 3]);
+    assert_eq!(out.blocked[..3], [false; 3]);
 }

@@ -9,7 +9,10 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 use glam::DVec2;
 use maddpg_e::config::{Config, TargetBehaviour};
 use maddpg_e::evaluate::{evaluate, evaluate_against};
-use maddpg_e::prey::{observe_prey, prey_reward, PREY_OBS_DIM};
+use maddpg_e::prey::{observe_prey, prey_reward};
+
+/// The prey's observation in the paper's world.
+const PREY_OBS_DIM: usize = 15;
 use maddpg_e::scenario::{Scenario, StartState};
 use maddpg_e::trainer::Trainer;
 
@@ -33,9 +36,9 @@ fn reward_is_mpe_good_agents() {
     let obstacles = [v(0.0, 0.5), v(0.0, -0.5)];
     let place = |sc: &mut Scenario, target: DVec2, chasers: [DVec2; 3]| {
         let s = StartState {
-            chasers,
+            chasers: chasers.to_vec(),
             target,
-            obstacles,
+            obstacles: obstacles.to_vec(),
         };
         sc.reset_to(&s, &[0.0; 4]);
     };
@@ -125,9 +128,10 @@ fn prey_learns_acts_and_resumes() {
     // as an evaluation driven by hand from that actor, others than a target left without one.
     let chasers = |_: &Scenario, obs: &[f32]| {
         let act = a.agents.act(obs)?;
-        Ok(std::array::from_fn(|i| {
-            [act[2 * i] as f64, act[2 * i + 1] as f64]
-        }))
+        Ok(act
+            .chunks_exact(2)
+            .map(|a| [a[0] as f64, a[1] as f64])
+            .collect())
     };
     let prey = a.prey.as_ref().unwrap();
     let by_hand = evaluate_against(&cfg, 1, 3, true, chasers, |sc| {
@@ -144,7 +148,7 @@ fn prey_learns_acts_and_resumes() {
 
 #[test]
 fn scripted_evaluation_of_a_learned_target_is_a_clear_error() {
-    let err = evaluate(&learned(1), 1, 1, false, |_, _| Ok([[0.0, 0.0]; 3]))
+    let err = evaluate(&learned(1), 1, 1, false, |_, _| Ok(vec![[0.0, 0.0]; 3]))
         .unwrap_err()
         .to_string();
     assert!(err.contains("task.target = learned"), "{err}");

@@ -16,9 +16,9 @@ fn at(chasers: [DVec2; 3], target: DVec2, headings: [f64; 4]) -> Scenario {
     let mut sc = Scenario::new(&cfg);
     // Obstacles far in a corner, out of the way.
     let start = StartState {
-        chasers,
+        chasers: chasers.to_vec(),
         target,
-        obstacles: [DVec2::new(-0.8, -0.8), DVec2::new(0.8, -0.8)],
+        obstacles: vec![DVec2::new(-0.8, -0.8), DVec2::new(0.8, -0.8)],
     };
     sc.reset_to(&start, &headings);
     sc

@@ -55,8 +55,8 @@ fn twin_critics_that_start_equal_learn_as_one_critic() {
         twin_critics: true,
         ..one
     };
-    let mut a = Maddpg::new(&one, &mut Rng::new(5)).unwrap();
-    let mut b = Maddpg::new(&two, &mut Rng::new(5)).unwrap();
+    let mut a = Maddpg::new(&one, maddpg_e::world::Team::default(), &mut Rng::new(5)).unwrap();
+    let mut b = Maddpg::new(&two, maddpg_e::world::Team::default(), &mut Rng::new(5)).unwrap();
     copy_critic_into_critic2(&b);
     let mut rng = Rng::new(0);
     for round in 0..4 {
@@ -101,7 +101,7 @@ fn a_zero_clip_cancels_target_smoothing_but_still_draws() {
     };
     let b = batch(48, 2);
     let run = |cfg: &TrainConfig| {
-        let mut m = Maddpg::new(cfg, &mut Rng::new(8)).unwrap();
+        let mut m = Maddpg::new(cfg, maddpg_e::world::Team::default(), &mut Rng::new(8)).unwrap();
         let mut rng = Rng::new(1);
         let l = m.update_round(&b, &mut rng).unwrap();
         (l.critic, rng.next_u64())
@@ -119,7 +119,7 @@ fn a_delayed_round_leaves_actors_and_targets_alone() {
         policy_delay: 2,
         ..TrainConfig::default()
     };
-    let mut m = Maddpg::new(&cfg, &mut Rng::new(4)).unwrap();
+    let mut m = Maddpg::new(&cfg, maddpg_e::world::Team::default(), &mut Rng::new(4)).unwrap();
     let mut rng = Rng::new(0);
     let fixed = ["actor", "target."];
     let before = only(&params(&m), &fixed);

@@ -9,7 +9,7 @@
 //! use maddpg_e::config::Config;
 //! use maddpg_e::evaluate::evaluate;
 //! // A team that stands still never finds an evading target.
-//! let ev = evaluate(&Config::default(), 3, 1, false, |_, _| Ok([[0.0, -1.0]; 3])).unwrap();
+//! let ev = evaluate(&Config::default(), 3, 1, false, |_, _| Ok(vec![[0.0, -1.0]; 3])).unwrap();
 //! assert_eq!((ev.episodes, ev.successes), (3, 0));
 //! assert_eq!(ev.mean_search_time, 5.0);
 //! ```
@@ -17,10 +17,9 @@
 use crate::config::{Config, TargetBehaviour};
 use crate::error::{Error, Result};
 use crate::frame::push_frame;
-use crate::obs::{observe, OBS_DIM};
+use crate::obs::{obs_dim, observe};
 use crate::rng::Rng;
 use crate::scenario::Scenario;
-use crate::world::{N_CHASERS, TARGET};
 
 /// The distance to the target within which a chaser counts as taking part in a catch.
 pub const TEAM_RADIUS: f64 = 0.3;
@@ -54,7 +53,7 @@ pub fn evaluate(
     episodes: usize,
     seed: u64,
     with_frames: bool,
-    act: impl FnMut(&Scenario, &[f32]) -> Result<[[f64; 2]; N_CHASERS]>,
+    act: impl FnMut(&Scenario, &[f32]) -> Result<Vec<[f64; 2]>>,
 ) -> Result<Evaluation> {
     if cfg.task.target == TargetBehaviour::Learned {
         return Err(Error::Input(
@@ -73,12 +72,13 @@ pub fn evaluate_against(
     episodes: usize,
     seed: u64,
     with_frames: bool,
-    mut act: impl FnMut(&Scenario, &[f32]) -> Result<[[f64; 2]; N_CHASERS]>,
+    mut act: impl FnMut(&Scenario, &[f32]) -> Result<Vec<[f64; 2]>>,
     mut target: impl FnMut(&Scenario) -> Result<Option<[f64; 2]>>,
 ) -> Result<Evaluation> {
     let mut rng = Rng::new(seed);
     let mut sc = Scenario::new(cfg);
-    let mut obs = vec![0.0; N_CHASERS * OBS_DIM];
+    let team = cfg.world.team();
+    let mut obs = vec![0.0; team.chasers * obs_dim(team)];
     let mut ev = Evaluation {
         episodes,
         ..Evaluation::default()
@@ -99,8 +99,10 @@ pub fn evaluate_against(
                 push_frame(&sc, k + 1, Some(&out), &mut ev.frames);
             }
             if out.terminated {
-                let t = sc.world.movers[TARGET].pos;
-                let near = sc.world.movers[..N_CHASERS]
+                let t = sc.world.target().pos;
+                let near = sc
+                    .world
+                    .chasers()
                     .iter()
                     .filter(|m| m.pos.distance(t) <= TEAM_RADIUS)
                     .count();

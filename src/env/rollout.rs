@@ -21,7 +21,11 @@ use crate::config::{Config, Criterion, Dynamics, TargetBehaviour};
 use crate::error::{from_json_with_path, Error, Result};
 use crate::rng::Rng;
 use crate::scenario::Scenario;
-use crate::world::{N_CHASERS, N_MOVERS, TARGET};
+/// A script plays the paper's world: 3 chasers, the target, 2 obstacles (the golden tests
+/// against MPE2 use it).
+const N_CHASERS: usize = 3;
+const N_MOVERS: usize = N_CHASERS + 1;
+const TARGET: usize = N_CHASERS;
 
 /// The script: a start state and, per step, the three chasers' actions and then the target's.
 #[derive(Clone, Debug, Deserialize)]
@@ -122,7 +126,7 @@ pub fn run(input: &RolloutInput) -> Result<RolloutOutput> {
     }
     sc.world
         .place_mover_vel(TARGET, v(input.target), v(input.target_velocity));
-    sc.world.obstacles = [v(input.obstacles[0]), v(input.obstacles[1])];
+    sc.world.obstacles = vec![v(input.obstacles[0]), v(input.obstacles[1])];
     // The external target draws nothing; the generator is here because `step` takes one.
     let mut rng = Rng::new(0);
     let mut steps = Vec::with_capacity(input.actions.len());
@@ -136,7 +140,7 @@ pub fn run(input: &RolloutInput) -> Result<RolloutOutput> {
             target: xy(m[TARGET].pos),
             target_velocity: xy(m[TARGET].vel),
             rewards: std::array::from_fn(|i| out.rewards[i].extrinsic()),
-            searched: out.searched,
+            searched: std::array::from_fn(|i| out.searched[i]),
             terminated: out.terminated,
         });
     }

@@ -2,9 +2,9 @@
 //!
 //! | entity | index | count | radius | moves |
 //! |---|---|---|---|---|
-//! | chaser (the paper's agents, red) | 0..3 | 3 | 0.075 | the learners' actions |
-//! | target (green) | 3 | 1 | 0.05 | `task.target`: evade, random, static or external |
-//! | obstacle (black) | 4..6 | 2 | 0.2 | never |
+//! | chaser (the paper's agents, red) | 0..n | n = `world.chasers` (3) | 0.075 | the learners' actions |
+//! | target (green) | n | 1 | 0.05 | `task.target`: evade, random, static, external or learned |
+//! | obstacle (black) | n+1.. | `world.obstacles` (2) | 0.2 | never |
 //!
 //! Rewards per chaser and step (section 3.1 and eq. 5), kept apart in [`RewardParts`]:
 //! r1 search bonus, r2 obstacle penalty, r3 crowding penalty, r4 bound penalty, and the distance
@@ -28,14 +28,14 @@ use glam::DVec2;
 use crate::config::{Config, Criterion, Dynamics, Start, TargetBehaviour};
 use crate::emotion::EpisodeCounts;
 use crate::rng::Rng;
-use crate::world::{wrap_angle, World, N_CHASERS, N_MOVERS, N_OBSTACLES, TARGET};
+use crate::world::{wrap_angle, World, MAX_CHASERS, MAX_MOVERS, MAX_OBSTACLES};
 
-/// Where every body starts: the three chasers, the target and the two obstacles.
-#[derive(Clone, Copy, Debug, PartialEq)]
+/// Where every body starts: the chasers, the target and the obstacles.
+#[derive(Clone, Debug, PartialEq)]
 pub struct StartState {
-    pub chasers: [DVec2; N_CHASERS],
+    pub chasers: Vec<DVec2>,
     pub target: DVec2,
-    pub obstacles: [DVec2; N_OBSTACLES],
+    pub obstacles: Vec<DVec2>,
 }
 
 impl StartState {
@@ -44,14 +44,14 @@ impl StartState {
         let v = DVec2::new;
         match start {
             Start::Fixed1 => Some(StartState {
-                chasers: [v(-0.60, 0.30), v(0.00, 0.50), v(0.50, -0.20)],
+                chasers: vec![v(-0.60, 0.30), v(0.00, 0.50), v(0.50, -0.20)],
                 target: v(0.00, 0.10),
-                obstacles: [v(-0.10, -0.15), v(0.55, 0.55)],
+                obstacles: vec![v(-0.10, -0.15), v(0.55, 0.55)],
             }),
             Start::Fixed2 => Some(StartState {
-                chasers: [v(0.45, -0.15), v(0.60, 0.60), v(0.65, -0.52)],
+                chasers: vec![v(0.45, -0.15), v(0.60, 0.60), v(0.65, -0.52)],
                 target: v(0.65, 0.00),
-                obstacles: [v(0.40, 0.45), v(0.40, -0.55)],
+                obstacles: vec![v(0.40, 0.45), v(0.40, -0.55)],
             }),
             Start::Random => None,
         }
@@ -85,19 +85,20 @@ impl RewardParts {
     }
 }
 
-/// What one step produced.
+/// What one step produced. The per-chaser arrays hold `world.chasers` entries; the rest, up
+/// to [`MAX_CHASERS`], stay at their defaults (fixed arrays keep a step free of allocation).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct StepOutcome {
-    pub rewards: [RewardParts; N_CHASERS],
+    pub rewards: [RewardParts; MAX_CHASERS],
     /// Chaser i searched the target this step (criterion `task.criterion`).
-    pub searched: [bool; N_CHASERS],
+    pub searched: [bool; MAX_CHASERS],
     /// Chaser i collided with an obstacle, another chaser or a bound (the paper's state 3).
-    pub fear: [bool; N_CHASERS],
+    pub fear: [bool; MAX_CHASERS],
     /// Chaser i's distance to the target.
-    pub distance: [f64; N_CHASERS],
+    pub distance: [f64; MAX_CHASERS],
     /// Chaser i is as close as the criterion asks but overlaps a teammate or an obstacle, so it
     /// has not searched the target (eq. 15's overlap clauses; never under `touch`).
-    pub blocked: [bool; N_CHASERS],
+    pub blocked: [bool; MAX_CHASERS],
     /// A search success ended the episode: the bootstrap is masked.
     pub terminated: bool,
     /// The episode ran out of steps: the bootstrap is kept.
@@ -107,12 +108,14 @@ pub struct StepOutcome {
 /// What the emotion module needs of an episode, gathered step by step, and two diagnostics.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct EpisodeTally {
+    /// Number of chasers (the entries of the arrays below that count).
+    pub chasers: usize,
     /// Chaser i searched the target at least once.
-    pub searched: [bool; N_CHASERS],
+    pub searched: [bool; MAX_CHASERS],
     /// Chaser i collided at least once.
-    pub feared: [bool; N_CHASERS],
+    pub feared: [bool; MAX_CHASERS],
     /// Sum over steps of chaser i's distance term `-0.1 d_i`.
-    pub distance_sum: [f64; N_CHASERS],
+    pub distance_sum: [f64; MAX_CHASERS],
     pub steps: usize,
     /// Chaser-steps in collision.
     pub collisions: usize,
@@ -124,12 +127,14 @@ pub struct EpisodeTally {
     pub blocked: usize,
 }
 
-impl Default for EpisodeTally {
-    fn default() -> Self {
+impl EpisodeTally {
+    /// An empty tally for `chasers` chasers.
+    pub fn new(chasers: usize) -> Self {
         EpisodeTally {
-            searched: [false; N_CHASERS],
-            feared: [false; N_CHASERS],
-            distance_sum: [0.0; N_CHASERS],
+            chasers,
+            searched: [false; MAX_CHASERS],
+            feared: [false; MAX_CHASERS],
+            distance_sum: [0.0; MAX_CHASERS],
             steps: 0,
             collisions: 0,
             success_step: None,
@@ -137,12 +142,10 @@ impl Default for EpisodeTally {
             blocked: 0,
         }
     }
-}
 
-impl EpisodeTally {
     fn record(&mut self, out: &StepOutcome) {
         self.steps += 1;
-        for i in 0..N_CHASERS {
+        for i in 0..self.chasers {
             self.searched[i] |= out.searched[i];
             self.feared[i] |= out.fear[i];
             self.distance_sum[i] += out.rewards[i].distance;
@@ -159,9 +162,9 @@ impl EpisodeTally {
     /// episode's steps of their distance term; 0 when no chaser is sad).
     pub fn counts(&self) -> EpisodeCounts {
         let k_joy = self.searched.iter().filter(|&&s| s).count();
-        let k_sad = N_CHASERS - k_joy;
+        let k_sad = self.chasers - k_joy;
         let k_fear = self.feared.iter().filter(|&&f| f).count();
-        let sad_sum: f64 = (0..N_CHASERS)
+        let sad_sum: f64 = (0..self.chasers)
             .filter(|&i| !self.searched[i])
             .map(|i| self.distance_sum[i])
             .sum();
@@ -203,7 +206,7 @@ impl Scenario {
             cfg: cfg.clone(),
             world: World::new(cfg.world),
             t: 0,
-            tally: EpisodeTally::default(),
+            tally: EpisodeTally::new(cfg.world.chasers),
             walk_heading: 0.0,
             headings: std::array::from_fn(|k| {
                 DVec2::from_angle(std::f64::consts::TAU * k as f64 / EVADE_HEADINGS as f64)
@@ -217,25 +220,41 @@ impl Scenario {
             Some(s) => s,
             None => self.random_start(rng),
         };
-        let headings: [f64; N_MOVERS] = match self.cfg.task.start {
-            Start::Random => std::array::from_fn(|_| rng.uniform(-1.0, 1.0) * std::f64::consts::PI),
-            _ => [0.0; N_MOVERS],
-        };
-        self.reset_to(&start, &headings);
+        let movers = self.world.movers.len();
+        let mut headings = [0.0; MAX_MOVERS];
+        if self.cfg.task.start == Start::Random {
+            for h in &mut headings[..movers] {
+                *h = rng.uniform(-1.0, 1.0) * std::f64::consts::PI;
+            }
+        }
+        self.reset_to(&start, &headings[..movers]);
     }
 
-    /// Starts an episode at `start`, movers at rest with the given headings.
-    pub fn reset_to(&mut self, start: &StartState, headings: &[f64; N_MOVERS]) {
+    /// Starts an episode at `start`, movers at rest with the given headings (chasers, then the
+    /// target). `start` must hold `world.chasers` chasers and `world.obstacles` obstacles.
+    pub fn reset_to(&mut self, start: &StartState, headings: &[f64]) {
+        let target = self.world.target_index();
+        assert!(
+            start.chasers.len() == target
+                && start.obstacles.len() == self.world.obstacles.len()
+                && headings.len() == target + 1,
+            "a start of {} chasers, {} obstacles and {} headings for a world of {} and {}",
+            start.chasers.len(),
+            start.obstacles.len(),
+            headings.len(),
+            target,
+            self.world.obstacles.len()
+        );
         for (i, p) in start.chasers.iter().enumerate() {
             self.world.place_mover(i, *p, headings[i], 0.0);
         }
         self.world
-            .place_mover(TARGET, start.target, headings[TARGET], 0.0);
-        self.world.obstacles = start.obstacles;
+            .place_mover(target, start.target, headings[target], 0.0);
+        self.world.obstacles.copy_from_slice(&start.obstacles);
         self.world.contacts = Default::default();
         self.t = 0;
-        self.tally = EpisodeTally::default();
-        self.walk_heading = self.world.movers[TARGET].heading;
+        self.tally = EpisodeTally::new(target);
+        self.walk_heading = self.world.target().heading;
     }
 
     /// Obstacles uniform in the obstacle box, movers in the mover box, rejection-sampled so that
@@ -246,7 +265,8 @@ impl Scenario {
             self.cfg.task.random_mover_box,
             self.cfg.task.random_obstacle_box,
         );
-        let mut placed: Vec<(DVec2, f64)> = Vec::with_capacity(N_MOVERS + N_OBSTACLES);
+        let team = w.team();
+        let mut placed: Vec<(DVec2, f64)> = Vec::with_capacity(team.entities());
         let mut draw = |b: f64, r: f64, placed: &mut Vec<(DVec2, f64)>| {
             // A generous bound on tries: the default geometry needs a handful; an absurd config
             // (discs that cannot fit) takes the last draw rather than spinning forever.
@@ -260,8 +280,12 @@ impl Scenario {
             placed.push((p, r));
             p
         };
-        let obstacles = std::array::from_fn(|_| draw(ob, w.cfg.obstacle_radius, &mut placed));
-        let chasers = std::array::from_fn(|_| draw(mb, w.cfg.chaser.radius, &mut placed));
+        let obstacles = (0..team.obstacles)
+            .map(|_| draw(ob, w.cfg.obstacle_radius, &mut placed))
+            .collect();
+        let chasers = (0..team.chasers)
+            .map(|_| draw(mb, w.cfg.chaser.radius, &mut placed))
+            .collect();
         let target = draw(mb, w.cfg.target.radius, &mut placed);
         StartState {
             chasers,
@@ -270,11 +294,12 @@ impl Scenario {
         }
     }
 
-    /// One step: the target's action (`target_action` is used only by the `external` and
-    /// `learned` behaviours; `None` means no action), physics, rewards, success.
+    /// One step: the chasers' actions (one per chaser), the target's action (`target_action`
+    /// is used only by the `external` and `learned` behaviours; `None` means no action),
+    /// physics, rewards, success.
     pub fn step(
         &mut self,
-        chaser_actions: &[[f64; 2]; N_CHASERS],
+        chaser_actions: &[[f64; 2]],
         target_action: Option<[f64; 2]>,
         rng: &mut Rng,
     ) -> StepOutcome {
@@ -284,13 +309,12 @@ impl Scenario {
             }
             _ => self.target_policy(rng),
         };
-        let actions = [
-            chaser_actions[0],
-            chaser_actions[1],
-            chaser_actions[2],
-            target,
-        ];
-        self.world.step(&actions);
+        let n = self.world.target_index();
+        assert_eq!(chaser_actions.len(), n, "one action per chaser");
+        let mut actions = [[0.0; 2]; MAX_MOVERS];
+        actions[..n].copy_from_slice(chaser_actions);
+        actions[n] = target;
+        self.world.step(&actions[..=n]);
         self.t += 1;
         let out = self.evaluate();
         self.tally.record(&out);
@@ -303,9 +327,10 @@ impl Scenario {
         let r = &self.cfg.reward;
         let rc = w.cfg.chaser.radius;
         let rt = w.cfg.target.radius;
-        let pt = w.movers[TARGET].pos;
+        let n = w.target_index();
+        let pt = w.target().pos;
         let mut out = StepOutcome::default();
-        for i in 0..N_CHASERS {
+        for i in 0..n {
             let pi = w.movers[i].pos;
             let d = pi.distance(pt);
             let part = &mut out.rewards[i];
@@ -316,7 +341,7 @@ impl Scenario {
                 part.obstacle = r.obstacle_penalty; // r2
             }
             let mut crowded = false;
-            for j in (0..N_CHASERS).filter(|&j| j != i) {
+            for j in (0..n).filter(|&j| j != i) {
                 // Squared distances first: most pairs are apart, and need no square root.
                 let d2 = pi.distance_squared(w.movers[j].pos);
                 if d2 < 4.0 * rc * rc {
@@ -353,7 +378,7 @@ impl Scenario {
     /// The scripted target's action for this step.
     fn target_policy(&mut self, rng: &mut Rng) -> [f64; 2] {
         let task = self.cfg.task;
-        let me = self.world.movers[TARGET];
+        let me = *self.world.target();
         match task.target {
             TargetBehaviour::Static | TargetBehaviour::External | TargetBehaviour::Learned => {
                 match self.world.cfg.dynamics {
@@ -364,7 +389,7 @@ impl Scenario {
             TargetBehaviour::Evade => {
                 let mut flee = DVec2::ZERO;
                 let mut nearest2 = f64::INFINITY;
-                for c in &self.world.movers[..N_CHASERS] {
+                for c in self.world.chasers() {
                     let d = me.pos - c.pos;
                     let len2 = d.length_squared().max(1e-6);
                     flee += d / len2; // sum of (p_t - p_i) / |p_t - p_i|^2
@@ -422,8 +447,16 @@ impl Scenario {
         let lim = w.cfg.arena_half - r;
         // |p + L u - c|^2 = |p - c|^2 + 2 L u.(p - c) + L^2: the offsets are computed once and
         // each heading costs a dot product per body.
-        let chasers: [DVec2; N_CHASERS] = std::array::from_fn(|i| p - w.movers[i].pos);
-        let obstacles: [DVec2; N_OBSTACLES] = std::array::from_fn(|j| p - w.obstacles[j]);
+        let mut chasers = [DVec2::ZERO; MAX_CHASERS];
+        for (d, c) in chasers.iter_mut().zip(w.chasers()) {
+            *d = p - c.pos;
+        }
+        let chasers = &chasers[..w.target_index()];
+        let mut obstacles = [DVec2::ZERO; MAX_OBSTACLES];
+        for (d, o) in obstacles.iter_mut().zip(&w.obstacles) {
+            *d = p - *o;
+        }
+        let obstacles = &obstacles[..w.obstacles.len()];
         let sq = |d: DVec2, u: DVec2| d.length_squared() + 2.0 * look * u.dot(d) + look * look;
         let mut best = (f64::NEG_INFINITY, want);
         let mut best_free = (f64::NEG_INFINITY, None);
@@ -431,7 +464,7 @@ impl Scenario {
             let q = p + u * look;
             // Overlap with a wall or an obstacle, at a steep cost per unit.
             let mut blocked = (q.x.abs() - lim).max(q.y.abs() - lim).max(0.0);
-            for d in &obstacles {
+            for d in obstacles {
                 let d2 = sq(*d, u);
                 if d2 < reach * reach {
                     blocked = blocked.max(reach - d2.max(0.0).sqrt());
@@ -497,18 +530,14 @@ impl Scenario {
     /// The action that moves the target along `dir` at `frac` of its top speed (also how the
     /// page turns arrow keys into the target's action).
     pub fn steer(&self, dir: DVec2, frac: f64) -> [f64; 2] {
-        self.steer_mover(TARGET, dir, frac)
+        self.steer_mover(self.world.target_index(), dir, frac)
     }
 
     /// The action that moves mover `i` (a chaser, or the target) along `dir` at `frac` of its
     /// top speed: the scripted teams steer chasers with it.
     pub fn steer_mover(&self, i: usize, dir: DVec2, frac: f64) -> [f64; 2] {
         let w = &self.world;
-        let spec = if i == TARGET {
-            w.cfg.target
-        } else {
-            w.cfg.chaser
-        };
+        let spec = *w.spec(i);
         let me = w.movers[i];
         match w.cfg.dynamics {
             Dynamics::Paper => {

@@ -31,7 +31,6 @@ use glam::DVec2;
 
 use crate::error::{Error, Result};
 use crate::scenario::Scenario;
-use crate::world::{N_CHASERS, TARGET};
 
 /// The ring's radius while the chasers take their stations: inside the evading target's
 /// clearance (0.4) at every heading, since a ring of radius R passes a heading through its
@@ -73,21 +72,22 @@ impl Policy {
     }
 
     /// Where each chaser heads now, and which one (if any) is closing in on the target.
-    pub fn goals(self, sc: &Scenario) -> ([DVec2; N_CHASERS], Option<usize>) {
+    pub fn goals(self, sc: &Scenario) -> (Vec<DVec2>, Option<usize>) {
+        let n = sc.world.target_index();
         match self {
-            Policy::Greedy => ([sc.world.movers[TARGET].pos; N_CHASERS], None),
+            Policy::Greedy => (vec![sc.world.target().pos; n], None),
             Policy::Encircle => encircle_goals(sc),
             Policy::Nearest => {
-                let t = sc.world.movers[TARGET].pos;
-                let nearest = (0..N_CHASERS)
+                let t = sc.world.target().pos;
+                let nearest = (0..n)
                     .min_by(|&a, &b| {
                         let d = |i: usize| sc.world.movers[i].pos.distance(t);
                         d(a).total_cmp(&d(b))
                     })
-                    .expect("three chasers");
+                    .expect("there are chasers");
                 // The others' goal is where they stand: they brake and keep clear.
                 (
-                    std::array::from_fn(|i| sc.world.movers[i].pos),
+                    sc.world.chasers().iter().map(|m| m.pos).collect(),
                     Some(nearest),
                 )
             }
@@ -95,30 +95,32 @@ impl Policy {
     }
 
     /// Every chaser's action for the scenario's current state.
-    pub fn actions(self, sc: &Scenario) -> [[f64; 2]; N_CHASERS] {
+    pub fn actions(self, sc: &Scenario) -> Vec<[f64; 2]> {
         let (goals, catcher) = self.goals(sc);
-        std::array::from_fn(|i| {
-            let p = sc.world.movers[i].pos;
-            if catcher == Some(i) {
-                return arrive(sc, i);
-            }
-            let mut dir = (goals[i] - p).normalize_or_zero() + avoid_obstacles(sc, p);
-            if let Some(k) = catcher {
-                // Holders keep clear of the catcher: eq. 15 fails if it overlaps a teammate.
-                let away = p - sc.world.movers[k].pos;
-                let gap = away.length();
-                if gap < KEEP {
-                    dir += away.normalize_or_zero() * 2.0 * (1.0 - gap / KEEP);
+        (0..goals.len())
+            .map(|i| {
+                let p = sc.world.movers[i].pos;
+                if catcher == Some(i) {
+                    return arrive(sc, i);
                 }
-            }
-            let frac = if self == Policy::Greedy {
-                1.0
-            } else {
-                // Slow down at the station, rather than orbit it.
-                braking_frac(sc, goals[i].distance(p))
-            };
-            sc.steer_mover(i, dir, frac)
-        })
+                let mut dir = (goals[i] - p).normalize_or_zero() + avoid_obstacles(sc, p);
+                if let Some(k) = catcher {
+                    // Holders keep clear of the catcher: eq. 15 fails if it overlaps a teammate.
+                    let away = p - sc.world.movers[k].pos;
+                    let gap = away.length();
+                    if gap < KEEP {
+                        dir += away.normalize_or_zero() * 2.0 * (1.0 - gap / KEEP);
+                    }
+                }
+                let frac = if self == Policy::Greedy {
+                    1.0
+                } else {
+                    // Slow down at the station, rather than orbit it.
+                    braking_frac(sc, goals[i].distance(p))
+                };
+                sc.steer_mover(i, dir, frac)
+            })
+            .collect()
     }
 }
 
@@ -127,7 +129,7 @@ impl Policy {
 /// step at full speed (0.1), so a chaser that runs through at full speed jumps over it.
 fn arrive(sc: &Scenario, i: usize) -> [f64; 2] {
     let w = &sc.world;
-    let t = w.movers[TARGET];
+    let t = *w.target();
     let dt = w.cfg.dt;
     let ahead = t.pos + DVec2::from_angle(t.heading) * t.speed * dt;
     let me = w.movers[i];
@@ -151,56 +153,80 @@ fn braking_frac(sc: &Scenario, d: f64) -> f64 {
 }
 
 /// Where each chaser heads under `encircle`, and the catcher once the ring is formed.
-fn encircle_goals(sc: &Scenario) -> ([DVec2; N_CHASERS], Option<usize>) {
+fn encircle_goals(sc: &Scenario) -> (Vec<DVec2>, Option<usize>) {
     let w = &sc.world;
-    let t = w.movers[TARGET].pos;
-    let c: [DVec2; N_CHASERS] = std::array::from_fn(|i| w.movers[i].pos);
-    let centroid = c.iter().copied().sum::<DVec2>() / N_CHASERS as f64;
+    let t = w.target().pos;
+    let n = w.target_index();
+    let c: Vec<DVec2> = w.chasers().iter().map(|m| m.pos).collect();
+    let centroid = c.iter().copied().sum::<DVec2>() / n as f64;
     let escape = (t - centroid).try_normalize().unwrap_or(DVec2::X);
     let lim = w.cfg.arena_half - WALL_MARGIN;
-    let stations = |radius: f64| -> [DVec2; N_CHASERS] {
-        std::array::from_fn(|k| {
-            let a = k as f64 * std::f64::consts::TAU / N_CHASERS as f64;
-            let s = t + DVec2::from_angle(a).rotate(escape) * radius;
-            s.clamp(DVec2::splat(-lim), DVec2::splat(lim))
-        })
+    let stations = |radius: f64| -> Vec<DVec2> {
+        (0..n)
+            .map(|k| {
+                let a = k as f64 * std::f64::consts::TAU / n as f64;
+                let s = t + DVec2::from_angle(a).rotate(escape) * radius;
+                s.clamp(DVec2::splat(-lim), DVec2::splat(lim))
+            })
+            .collect()
     };
     let ring = stations(RING);
     let order = best_assignment(&c, &ring);
     // The ring is formed when every chaser is at its station, or all are near, or the target
     // stands (an evading target stops only when it sees no way out).
-    let formed = (0..N_CHASERS).all(|i| c[i].distance(ring[order[i]]) <= IN_PLACE)
+    let formed = (0..n).all(|i| c[i].distance(ring[order[i]]) <= IN_PLACE)
         || c.iter().all(|p| p.distance(t) <= RING + IN_PLACE)
-        || w.movers[TARGET].speed < STANDING;
+        || w.target().speed < STANDING;
     if !formed {
-        return (std::array::from_fn(|i| ring[order[i]]), None);
+        return ((0..n).map(|i| ring[order[i]]).collect(), None);
     }
     // Closing: the nearest chaser goes for the target, the others hold the tighter ring.
     let hold = stations(HOLD);
-    let catcher = (0..N_CHASERS)
+    let catcher = (0..n)
         .min_by(|&a, &b| c[a].distance(t).total_cmp(&c[b].distance(t)))
         .expect("there are chasers");
     (
-        std::array::from_fn(|i| if i == catcher { t } else { hold[order[i]] }),
+        (0..n)
+            .map(|i| if i == catcher { t } else { hold[order[i]] })
+            .collect(),
         Some(catcher),
     )
 }
 
-/// The station of each chaser: the permutation with the shortest total way.
-fn best_assignment(c: &[DVec2; N_CHASERS], s: &[DVec2; N_CHASERS]) -> [usize; N_CHASERS] {
-    const PERMS: [[usize; 3]; 6] = [
-        [0, 1, 2],
-        [0, 2, 1],
-        [1, 0, 2],
-        [1, 2, 0],
-        [2, 0, 1],
-        [2, 1, 0],
-    ];
-    let cost = |p: &[usize; 3]| (0..N_CHASERS).map(|i| c[i].distance(s[p[i]])).sum::<f64>();
-    *PERMS
-        .iter()
-        .min_by(|a, b| cost(a).total_cmp(&cost(b)))
-        .expect("six permutations")
+/// The station of each chaser: the permutation with the shortest total way, the first such
+/// in lexicographic order (at most 8! = 40,320 of them for 8 chasers).
+fn best_assignment(c: &[DVec2], s: &[DVec2]) -> Vec<usize> {
+    let n = c.len();
+    let cost: Vec<f64> = (0..n * n).map(|k| c[k / n].distance(s[k % n])).collect();
+    let total = |p: &[usize]| {
+        p.iter()
+            .enumerate()
+            .map(|(i, &j)| cost[i * n + j])
+            .sum::<f64>()
+    };
+    let mut p: Vec<usize> = (0..n).collect();
+    let mut best = (total(&p), p.clone());
+    while next_permutation(&mut p) {
+        let t = total(&p);
+        if t < best.0 {
+            best = (t, p.clone());
+        }
+    }
+    best.1
+}
+
+/// Steps `p` to the next permutation in lexicographic order; false after the last.
+fn next_permutation(p: &mut [usize]) -> bool {
+    let Some(i) = (1..p.len()).rev().find(|&i| p[i - 1] < p[i]) else {
+        return false;
+    };
+    let j = (i..p.len())
+        .rev()
+        .find(|&j| p[j] > p[i - 1])
+        .expect("p[i] is one");
+    p.swap(i - 1, j);
+    p[i..].reverse();
+    true
 }
 
 /// A push away from obstacles nearer than [`OBSTACLE_GAP`], growing as the gap closes.

@@ -10,33 +10,70 @@
 //!   clipped to max_speed (PettingZoo PR #970's order). F is the action force `a * accel` plus
 //!   soft contacts between every pair of entities; obstacles never move; no walls.
 //!
-//! Entities are indexed as MPE2 orders them: chasers `0..3`, target `3`, obstacles `4..6`.
+//! Entities are indexed as MPE2 orders them: chasers `0..n`, target `n`, obstacles after it
+//! (`n = world.chasers`, the paper's 3: chasers `0..3`, target `3`, obstacles `4..6`).
 //!
 //! ```
 //! use maddpg_e::config::WorldConfig;
-//! use maddpg_e::world::{World, TARGET};
+//! use maddpg_e::world::World;
 //! let mut w = World::new(WorldConfig::default());
-//! w.obstacles = [glam::DVec2::new(0.5, 0.5), glam::DVec2::new(-0.5, 0.5)];
-//! w.place_mover(TARGET, glam::DVec2::ZERO, 0.0, 0.0);
+//! let target = w.target_index(); // 3: after the chasers 0, 1, 2
+//! w.obstacles = vec![glam::DVec2::new(0.5, 0.5), glam::DVec2::new(-0.5, 0.5)];
+//! w.place_mover(target, glam::DVec2::ZERO, 0.0, 0.0);
 //! w.step(&[[0.0, 0.0], [0.0, 0.0], [0.0, 0.0], [0.0, 1.0]]);
 //! // eq. 4: v = 0 + 1 * 4.0 * 0.1 = 0.4, then x = 0.4 * 0.1.
-//! assert!((w.movers[TARGET].pos.x - 0.04).abs() < 1e-12);
+//! assert!((w.target().pos.x - 0.04).abs() < 1e-12);
 //! ```
 
 use glam::DVec2;
 
 use crate::config::{BodySpec, Dynamics, WorldConfig};
 
-/// Number of chasers (the paper's "agents").
-pub const N_CHASERS: usize = 3;
-/// Chasers plus the target.
-pub const N_MOVERS: usize = N_CHASERS + 1;
-/// Number of obstacles.
-pub const N_OBSTACLES: usize = 2;
-/// Every entity: movers, then obstacles.
-pub const N_ENTITIES: usize = N_MOVERS + N_OBSTACLES;
-/// Index of the target among the movers.
-pub const TARGET: usize = N_CHASERS;
+/// The most chasers a world holds (`world.chasers`, 2 to 8; the paper's 3).
+pub const MAX_CHASERS: usize = 8;
+/// The most obstacles a world holds (`world.obstacles`, 0 to 8; the paper's 2).
+pub const MAX_OBSTACLES: usize = 8;
+/// The most movers: chasers plus the target.
+pub const MAX_MOVERS: usize = MAX_CHASERS + 1;
+/// The most entities: movers, then obstacles.
+pub const MAX_ENTITIES: usize = MAX_MOVERS + MAX_OBSTACLES;
+
+/// How many of each body a world holds (`world.chasers`, `world.obstacles`). Entities are
+/// indexed chasers `0..chasers`, target `chasers`, obstacles after it, as MPE2 orders them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Team {
+    pub chasers: usize,
+    pub obstacles: usize,
+}
+
+impl Default for Team {
+    /// The paper's world: 3 chasers, 2 obstacles.
+    fn default() -> Self {
+        Team {
+            chasers: 3,
+            obstacles: 2,
+        }
+    }
+}
+
+impl Team {
+    /// Index of the target among the movers.
+    pub fn target(&self) -> usize {
+        self.chasers
+    }
+    /// Chasers plus the target.
+    pub fn movers(&self) -> usize {
+        self.chasers + 1
+    }
+    /// Every entity: movers, then obstacles.
+    pub fn entities(&self) -> usize {
+        self.movers() + self.obstacles
+    }
+    /// Length of one chaser's observation (see [`crate::obs`]): 18 for the paper's world.
+    pub fn obs_dim(&self) -> usize {
+        crate::obs::obs_dim(*self)
+    }
+}
 
 /// The state of one moving disc. In `paper` dynamics `heading` and `speed` are the state and
 /// `vel` is derived; in `mpe` dynamics `vel` is the state and the other two are derived.
@@ -55,17 +92,19 @@ pub struct Mover {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Contacts {
     /// Overlapped (mpe) or was pushed out of (paper) an obstacle.
-    pub obstacle: [bool; N_MOVERS],
+    pub obstacle: [bool; MAX_MOVERS],
     /// Was stopped by a wall (paper only: mpe has no walls).
-    pub wall: [bool; N_MOVERS],
+    pub wall: [bool; MAX_MOVERS],
 }
 
 /// The arena: movers, static obstacles and the constants that move them.
 #[derive(Clone, Debug)]
 pub struct World {
     pub cfg: WorldConfig,
-    pub movers: [Mover; N_MOVERS],
-    pub obstacles: [DVec2; N_OBSTACLES],
+    /// `cfg.chasers` chasers, then the target.
+    pub movers: Vec<Mover>,
+    /// `cfg.obstacles` obstacle centres.
+    pub obstacles: Vec<DVec2>,
     pub contacts: Contacts,
 }
 
@@ -85,18 +124,41 @@ impl World {
     pub fn new(cfg: WorldConfig) -> World {
         World {
             cfg,
-            movers: [Mover {
-                dir: DVec2::X,
-                ..Mover::default()
-            }; N_MOVERS],
-            obstacles: [DVec2::ZERO; N_OBSTACLES],
+            movers: vec![
+                Mover {
+                    dir: DVec2::X,
+                    ..Mover::default()
+                };
+                cfg.chasers + 1
+            ],
+            obstacles: vec![DVec2::ZERO; cfg.obstacles],
             contacts: Contacts::default(),
         }
     }
 
+    /// How many of each body.
+    pub fn team(&self) -> Team {
+        self.cfg.team()
+    }
+
+    /// Index of the target among the movers (after the last chaser).
+    pub fn target_index(&self) -> usize {
+        self.cfg.chasers
+    }
+
+    /// The target.
+    pub fn target(&self) -> &Mover {
+        &self.movers[self.cfg.chasers]
+    }
+
+    /// The chasers.
+    pub fn chasers(&self) -> &[Mover] {
+        &self.movers[..self.cfg.chasers]
+    }
+
     /// The size and limits of mover `i`.
     pub fn spec(&self, i: usize) -> &BodySpec {
-        if i == TARGET {
+        if i == self.cfg.chasers {
             &self.cfg.target
         } else {
             &self.cfg.chaser
@@ -105,7 +167,7 @@ impl World {
 
     /// Radius of entity `e` (movers, then obstacles).
     pub fn radius(&self, e: usize) -> f64 {
-        if e < N_MOVERS {
+        if e < self.movers.len() {
             self.spec(e).radius
         } else {
             self.cfg.obstacle_radius
@@ -114,10 +176,10 @@ impl World {
 
     /// Position of entity `e` (movers, then obstacles).
     pub fn position(&self, e: usize) -> DVec2 {
-        if e < N_MOVERS {
+        if e < self.movers.len() {
             self.movers[e].pos
         } else {
-            self.obstacles[e - N_MOVERS]
+            self.obstacles[e - self.movers.len()]
         }
     }
 
@@ -151,9 +213,10 @@ impl World {
         };
     }
 
-    /// Advances one step of `dt` under `actions`, one per mover, each in [-1, 1]^2
-    /// (paper: steer and throttle; mpe: the force direction).
-    pub fn step(&mut self, actions: &[[f64; 2]; N_MOVERS]) {
+    /// Advances one step of `dt` under `actions`, one per mover (chasers, then the target),
+    /// each in [-1, 1]^2 (paper: steer and throttle; mpe: the force direction).
+    pub fn step(&mut self, actions: &[[f64; 2]]) {
+        assert_eq!(actions.len(), self.movers.len(), "one action per mover");
         self.contacts = Contacts::default();
         match self.cfg.dynamics {
             Dynamics::Paper => self.step_paper(actions),
@@ -162,7 +225,7 @@ impl World {
     }
 
     /// Eq. 4, then solid obstacles and walls.
-    fn step_paper(&mut self, actions: &[[f64; 2]; N_MOVERS]) {
+    fn step_paper(&mut self, actions: &[[f64; 2]]) {
         let dt = self.cfg.dt;
         for (i, a) in actions.iter().enumerate() {
             let spec = *self.spec(i);
@@ -182,7 +245,7 @@ impl World {
         let r = self.spec(i).radius;
         let reach = r + self.cfg.obstacle_radius;
         let heading_dir = self.movers[i].dir;
-        for o in self.obstacles {
+        for &o in &self.obstacles {
             let d = self.movers[i].pos - o;
             let dist = d.length();
             if dist < reach {
@@ -202,16 +265,17 @@ impl World {
     }
 
     /// MPE2's `World.step`: action forces, contact forces, integrate.
-    fn step_mpe(&mut self, actions: &[[f64; 2]; N_MOVERS]) {
+    fn step_mpe(&mut self, actions: &[[f64; 2]]) {
         let mpe = self.cfg.mpe;
         // apply_action_force: u = a * accel (MPE2 `_set_action`'s sensitivity).
-        let mut force = [DVec2::ZERO; N_ENTITIES];
+        let (n_movers, n_entities) = (self.movers.len(), self.movers.len() + self.obstacles.len());
+        let mut force = [DVec2::ZERO; MAX_ENTITIES];
         for (i, a) in actions.iter().enumerate() {
             force[i] = DVec2::new(a[0], a[1]) * self.spec(i).accel;
         }
         // apply_environment_force: a soft contact between every pair, in MPE2's pair order.
-        for a in 0..N_ENTITIES {
-            for b in a + 1..N_ENTITIES {
+        for a in 0..n_entities {
+            for b in a + 1..n_entities {
                 let delta = self.position(a) - self.position(b);
                 let dist = delta.length();
                 if dist == 0.0 {
@@ -227,7 +291,7 @@ impl World {
         }
         // integrate_state, in PettingZoo PR #970's order.
         let dt = self.cfg.dt;
-        for (i, f) in force.iter().enumerate().take(N_MOVERS) {
+        for (i, f) in force.iter().enumerate().take(n_movers) {
             let max_speed = self.spec(i).max_speed;
             let m = &mut self.movers[i];
             m.pos += m.vel * dt;
@@ -243,7 +307,7 @@ impl World {
                 m.dir = m.vel / m.speed;
             }
         }
-        for i in 0..N_MOVERS {
+        for i in 0..n_movers {
             let reach = self.radius(i) + self.cfg.obstacle_radius;
             self.contacts.obstacle[i] = self
                 .obstacles

@@ -30,12 +30,12 @@ use crate::config::{Config, Start};
 use crate::error::Result;
 use crate::icm::Icm;
 use crate::maddpg::Maddpg;
-use crate::obs::{observe, OBS_DIM};
+use crate::obs::{obs_dim, observe};
 use crate::replay::{Replay, Transition};
 use crate::rng::Rng;
 use crate::scenario::Scenario;
 use crate::trainer::Trainer;
-use crate::world::N_CHASERS;
+use crate::world::Team;
 
 /// The keys every benchmark file holds.
 pub const KEYS: [&str; 8] = [
@@ -56,14 +56,15 @@ fn at_least(x: f64, min: usize) -> usize {
     (x.round() as usize).max(min)
 }
 
-/// A buffer of `n` transitions of uniform random numbers in [-1, 1].
-pub fn random_replay(rng: &mut Rng, n: usize) -> Replay {
-    let mut rb = Replay::new(n);
+/// A buffer of `n` transitions of `team`'s chasers, of uniform random numbers in [-1, 1].
+pub fn random_replay(rng: &mut Rng, n: usize, team: Team) -> Replay {
+    let mut rb = Replay::new(n, team);
+    let c = team.chasers;
     let (mut o, mut a, mut r, mut x) = (
-        vec![0f32; N_CHASERS * OBS_DIM],
-        vec![0f32; N_CHASERS * 2],
-        vec![0f32; N_CHASERS],
-        vec![0f32; N_CHASERS * OBS_DIM],
+        vec![0f32; c * obs_dim(team)],
+        vec![0f32; c * 2],
+        vec![0f32; c],
+        vec![0f32; c * obs_dim(team)],
     );
     for _ in 0..n {
         rng.fill_uniform(&mut o, 1.0);
@@ -91,12 +92,15 @@ pub fn time_env(
     clock: &dyn Fn() -> f64,
 ) -> (f64, f64) {
     sc.reset(rng);
-    let mut obs = vec![0.0f32; N_CHASERS * OBS_DIM];
+    let team = sc.world.team();
+    let mut obs = vec![0.0f32; team.chasers * obs_dim(team)];
+    let mut a = vec![[0.0; 2]; team.chasers];
     let mut checksum = 0.0f64;
     let t0 = clock();
     for _ in 0..steps {
-        let a: [[f64; 2]; N_CHASERS] =
-            std::array::from_fn(|_| [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)]);
+        for x in &mut a {
+            *x = [rng.uniform(-1.0, 1.0), rng.uniform(-1.0, 1.0)];
+        }
         let out = sc.step(&a, None, rng);
         observe(sc, &mut obs);
         checksum += out.rewards[0].extrinsic() + obs[3] as f64;
@@ -126,6 +130,47 @@ pub fn time_updates(
     Ok(clock() - t0)
 }
 
+/// How the training cost grows with the team: for each count of chasers (2 obstacles, random
+/// starts) the environment's steps/s, the update rounds/s at each of [`BATCHES`] and the
+/// actors' latency, one JSON object per count (`chasers`, `obs_dim`, `env_steps_per_s`,
+/// `update_rounds_per_s`, `act_us`).
+pub fn scaling(clock: &dyn Fn() -> f64, scale: f64, chasers: &[usize]) -> Result<Vec<Value>> {
+    let mut out = Vec::new();
+    for &n in chasers {
+        let mut cfg = Config::default();
+        cfg.task.start = Start::Random;
+        cfg.world.chasers = n;
+        cfg.validate()?;
+        let mut rng = Rng::new(1);
+        let team = cfg.world.team();
+        let mut sc = Scenario::new(&cfg);
+        let steps = at_least(1_000_000.0 * scale, 1000);
+        let (secs, _) = time_env(&mut sc, steps, &mut rng, clock);
+        let mut agents = Maddpg::new(&cfg.train, team, &mut rng)?;
+        let rb = random_replay(&mut rng, 10_000, team);
+        let mut rounds = serde_json::Map::new();
+        for batch in BATCHES {
+            let k = at_least(50.0 * scale * 1024.0 / batch as f64, 2);
+            let s = time_updates(&mut agents, &rb, batch, k, &mut rng, clock)?;
+            rounds.insert(batch.to_string(), json!(k as f64 / s.max(1e-9)));
+        }
+        let o = rb.sample(1, &mut rng).obs;
+        let calls = at_least(10_000.0 * scale, 10);
+        let t0 = clock();
+        for _ in 0..calls {
+            agents.act(&o)?;
+        }
+        out.push(json!({
+            "chasers": n,
+            "obs_dim": crate::obs::obs_dim(team),
+            "env_steps_per_s": steps as f64 / secs.max(1e-9),
+            "update_rounds_per_s": rounds,
+            "act_us": (clock() - t0) * 1e6 / calls as f64,
+        }));
+    }
+    Ok(out)
+}
+
 /// Runs every part; `clock()` returns seconds.
 pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
     let mut rng = Rng::new(1);
@@ -140,8 +185,9 @@ pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
     let env_steps_per_s = steps as f64 / secs.max(1e-9);
 
     // Update rounds on random transitions, and the actors' latency.
-    let mut agents = Maddpg::new(&cfg.train, &mut rng)?;
-    let rb = random_replay(&mut rng, 10_000);
+    let team = cfg.world.team();
+    let mut agents = Maddpg::new(&cfg.train, team, &mut rng)?;
+    let rb = random_replay(&mut rng, 10_000, team);
     let mut rounds = serde_json::Map::new();
     for batch in BATCHES {
         let k = at_least(100.0 * scale * 1024.0 / batch as f64, 2);
@@ -157,7 +203,7 @@ pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
     let act_us = (clock() - t0) * 1e6 / calls as f64;
 
     // The curiosity bonus of one step, computed at every environment step of MADDPG-ICM.
-    let mut icm = Icm::new(&cfg.train.icm, true, &mut rng)?;
+    let mut icm = Icm::new(&cfg.train.icm, team, true, &mut rng)?;
     let b = rb.sample(1, &mut rng);
     let time_bonus = |bonus: &dyn Fn() -> Result<Vec<f32>>| -> Result<f64> {
         let t0 = clock();

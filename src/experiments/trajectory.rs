@@ -10,7 +10,8 @@ use plotters::prelude::*;
 
 use super::figures::{font, plot_err};
 use crate::error::{Error, Result};
-use crate::frame::{entity_offset, header_offset, ENTITY_KINDS, FRAME_LEN};
+use crate::frame::{entity_kinds, entity_offset, frame_len, header_offset};
+use crate::world::Team;
 
 /// Chasers in three colours that are not the algorithms' (the figure shows one team).
 const CHASERS: [RGBColor; 3] = [
@@ -33,12 +34,14 @@ fn disc(x: f64, y: f64, r: f64) -> Vec<(f64, f64)> {
 fn draw<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
     frames: &[f32],
+    team: Team,
     half: f64,
     title: &str,
 ) -> Result<()> {
-    let n = frames.len() / FRAME_LEN;
-    let at = |f: usize, k: usize| frames[f * FRAME_LEN + k] as f64;
-    let field = |e: usize, name: &str| entity_offset(e, name).expect("a frame field");
+    let len = frame_len(team);
+    let n = frames.len() / len;
+    let at = |f: usize, k: usize| frames[f * len + k] as f64;
+    let field = |e: usize, name: &str| entity_offset(team, e, name).expect("a frame field");
     let last = n - 1;
     let steps = at(last, header_offset("step").expect("a header field")) as usize;
     let caught = at(last, header_offset("terminated").expect("a header field")) > 0.5;
@@ -54,7 +57,7 @@ fn draw<DB: DrawingBackend>(
         .build_cartesian_2d(-half..half, -half..half)
         .map_err(plot_err)?;
     chart.configure_mesh().draw().map_err(plot_err)?;
-    for (e, kind) in ENTITY_KINDS.iter().enumerate() {
+    for (e, kind) in entity_kinds(team).iter().enumerate() {
         let (x, y, r) = (field(e, "x"), field(e, "y"), field(e, "radius"));
         let colour = match (*kind, e) {
             ("chaser", i) => CHASERS[i % CHASERS.len()],
@@ -106,11 +109,19 @@ fn draw<DB: DrawingBackend>(
 }
 
 /// Writes `base.svg` and `base.png` of the episode in `frames` (one episode's frames, start
-/// included, as [`crate::evaluate::Evaluation::frames`] holds them); returns the files.
-pub fn write(frames: &[f32], arena_half: f64, title: &str, base: &Path) -> Result<Vec<PathBuf>> {
-    if frames.len() < FRAME_LEN || frames.len() % FRAME_LEN != 0 {
+/// included, as [`crate::evaluate::Evaluation::frames`] holds them, of a world of `team`);
+/// returns the files.
+pub fn write(
+    frames: &[f32],
+    team: Team,
+    arena_half: f64,
+    title: &str,
+    base: &Path,
+) -> Result<Vec<PathBuf>> {
+    let len = frame_len(team);
+    if frames.len() < len || frames.len() % len != 0 {
         return Err(Error::Input(format!(
-            "a trajectory needs whole frames of {FRAME_LEN} floats, got {}",
+            "a trajectory needs whole frames of {len} floats, got {}",
             frames.len()
         )));
     }
@@ -119,13 +130,13 @@ pub fn write(frames: &[f32], arena_half: f64, title: &str, base: &Path) -> Resul
     {
         let root = SVGBackend::new(&svg, (640, 640)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_err)?;
-        draw(&root, frames, arena_half, title)?;
+        draw(&root, frames, team, arena_half, title)?;
         root.present().map_err(plot_err)?;
     }
     {
         let root = BitMapBackend::new(&png, (640, 640)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_err)?;
-        draw(&root, frames, arena_half, title)?;
+        draw(&root, frames, team, arena_half, title)?;
         root.present().map_err(plot_err)?;
     }
     Ok(vec![svg, png])

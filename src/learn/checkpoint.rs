@@ -12,9 +12,8 @@ use safetensors::SafeTensors;
 
 use crate::config::Config;
 use crate::error::{Error, Result};
-use crate::obs::OBS_DIM;
+use crate::obs::obs_dim;
 use crate::replay::ACT_DIM;
-use crate::world::N_CHASERS;
 
 /// The metadata's format tag.
 pub const FORMAT: &str = "maddpg-e-checkpoint/1";
@@ -26,9 +25,9 @@ fn meta(cfg: &Config) -> HashMap<String, String> {
             "config".into(),
             serde_json::to_string(cfg).expect("a config serialises"),
         ),
-        ("obs_dim".into(), OBS_DIM.to_string()),
+        ("obs_dim".into(), obs_dim(cfg.world.team()).to_string()),
         ("act_dim".into(), ACT_DIM.to_string()),
-        ("chasers".into(), N_CHASERS.to_string()),
+        ("chasers".into(), cfg.world.chasers.to_string()),
     ])
 }
 
@@ -74,20 +73,23 @@ pub fn read_config(bytes: &[u8]) -> Result<Config> {
             Error::Checkpoint(format!("metadata lacks `{k}`: not a maddpg-e checkpoint"))
         })
     };
+    let cfg = Config::from_json(get("config")?)
+        .map_err(|e| Error::Checkpoint(format!("its config is invalid: {e}")))?;
+    // The sizes follow from the config's world; a file whose sizes disagree with it was not
+    // written by this program.
     for (k, want) in [
-        ("obs_dim", OBS_DIM),
+        ("obs_dim", obs_dim(cfg.world.team())),
         ("act_dim", ACT_DIM),
-        ("chasers", N_CHASERS),
+        ("chasers", cfg.world.chasers),
     ] {
         let have = get(k)?;
         if have != &want.to_string() {
             return Err(Error::Checkpoint(format!(
-                "{k} is {have}, this build expects {want}"
+                "{k} is {have}, its config's world expects {want}"
             )));
         }
     }
-    Config::from_json(get("config")?)
-        .map_err(|e| Error::Checkpoint(format!("its config is invalid: {e}")))
+    Ok(cfg)
 }
 
 /// Copies the checkpoint's tensors into `vars`, all or nothing: every name must be present

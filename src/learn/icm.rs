@@ -20,18 +20,19 @@ use crate::config::IcmConfig;
 use crate::error::Result;
 use crate::fastmlp::Layers;
 use crate::nets::{clip_grad_norm, init_mlp, sorted_vars, BatchedMlp};
-use crate::obs::OBS_DIM;
+use crate::obs::obs_dim;
 use crate::replay::{Batch, ACT_DIM};
 use crate::rng::Rng;
-use crate::world::N_CHASERS;
+use crate::world::Team;
 
 mod fast;
-
-const N: usize = N_CHASERS;
 
 /// The curiosity modules of all chasers.
 pub struct Icm {
     cfg: IcmConfig,
+    /// Chasers (one module each), and floats of one chaser's observation.
+    n: usize,
+    od: usize,
     pub vm: VarMap,
     encoder: BatchedMlp,
     inverse: BatchedMlp,
@@ -47,24 +48,27 @@ pub struct Icm {
 }
 
 impl Icm {
-    /// Fresh modules drawn from `rng`; `fast`: the bonus and the update on the hand-written
-    /// passes.
-    pub fn new(cfg: &IcmConfig, fast: bool, rng: &mut Rng) -> Result<Icm> {
+    /// Fresh modules for `team`'s chasers drawn from `rng`; `fast`: the bonus and the update
+    /// on the hand-written passes.
+    pub fn new(cfg: &IcmConfig, team: Team, fast: bool, rng: &mut Rng) -> Result<Icm> {
         let (h, f) = (cfg.hidden, cfg.feature);
+        let (nc, od) = (team.chasers, obs_dim(team));
         let dims = [
-            ("icm.encoder", vec![OBS_DIM, h, f]),
+            ("icm.encoder", vec![od, h, f]),
             ("icm.inverse", vec![2 * f, h, ACT_DIM]),
             ("icm.forward", vec![f + ACT_DIM, h, f]),
         ];
         let vm = VarMap::new();
         for (p, d) in &dims {
-            init_mlp(&vm, p, N, d, rng)?;
+            init_mlp(&vm, p, nc, d, rng)?;
         }
         let vb = VarBuilder::from_varmap(&vm, candle_core::DType::F32, &Device::Cpu);
-        let net = |k: usize| BatchedMlp::new(vb.pp(dims[k].0), N, &dims[k].1);
+        let net = |k: usize| BatchedMlp::new(vb.pp(dims[k].0), nc, &dims[k].1);
         let vars: Vec<Var> = sorted_vars(&vm).into_iter().map(|(_, v)| v).collect();
         Ok(Icm {
             cfg: *cfg,
+            n: nc,
+            od,
             encoder: net(0)?,
             inverse: net(1)?,
             forward: net(2)?,
@@ -111,10 +115,11 @@ impl Icm {
 
     /// [`Icm::bonus`] on candle.
     pub fn bonus_candle(&self, obs: &[f32], act: &[f32], next: &[f32]) -> Result<Vec<f32>> {
+        let (nc, od) = (self.n, self.od);
         let dev = &Device::Cpu;
-        let o = Tensor::from_slice(obs, (N, 1, OBS_DIM), dev)?;
-        let a = Tensor::from_slice(act, (N, 1, ACT_DIM), dev)?;
-        let n = Tensor::from_slice(next, (N, 1, OBS_DIM), dev)?;
+        let o = Tensor::from_slice(obs, (nc, 1, od), dev)?;
+        let a = Tensor::from_slice(act, (nc, 1, ACT_DIM), dev)?;
+        let n = Tensor::from_slice(next, (nc, 1, od), dev)?;
         let (err, _, _) = self.surprise(&o, &a, &n)?;
         Ok((err * self.cfg.eta)?.flatten_all()?.to_vec1()?)
     }
@@ -129,18 +134,19 @@ impl Icm {
 
     /// [`Icm::update`] on candle.
     pub fn update_candle(&mut self, b: &Batch, grad_clip: f64) -> Result<f64> {
+        let (nc, od) = (self.n, self.od);
         self.params_changed();
         let dev = &Device::Cpu;
         let bs = b.size;
         let split = |x: &[f32], d: usize| -> Result<Tensor> {
-            Ok(Tensor::from_slice(x, (bs, N, d), dev)?
+            Ok(Tensor::from_slice(x, (bs, nc, d), dev)?
                 .transpose(0, 1)?
                 .contiguous()?)
         };
         let (o, a, n) = (
-            split(&b.obs, OBS_DIM)?,
+            split(&b.obs, od)?,
             split(&b.act, ACT_DIM)?,
-            split(&b.next_obs, OBS_DIM)?,
+            split(&b.next_obs, od)?,
         );
         let (err, phi, phi_next) = self.surprise(&o, &a, &n)?;
         let l_fwd = err.mean_all()?;
@@ -151,7 +157,7 @@ impl Icm {
         let l_inv = (a_hat - &a)?.sqr()?.mean_all()?;
         let beta = self.cfg.beta;
         let loss = ((l_inv * (1.0 - beta))? + (l_fwd * beta)?)?;
-        let mut grads = (&loss * N as f64)?.backward()?;
+        let mut grads = (&loss * nc as f64)?.backward()?;
         clip_grad_norm(&mut grads, &self.vars, grad_clip)?;
         self.opt.step(&grads)?;
         Ok(loss.to_scalar::<f32>()? as f64)

@@ -23,14 +23,12 @@ use crate::fastmlp::{forward, Layers, Scratch, View};
 use crate::nets::{
     clip_grad_norm, copy_vars, init_mlp, mlp_in, soft_update, sorted_vars, BatchedMlp,
 };
-use crate::obs::OBS_DIM;
+use crate::obs::obs_dim;
 use crate::replay::{Batch, ACT_DIM};
 use crate::rng::Rng;
-use crate::world::N_CHASERS;
+use crate::world::Team;
 
 mod fast;
-
-const N: usize = N_CHASERS;
 
 /// Mean losses of one update round, per chaser, and what diagnoses a collapse: the scale of
 /// the critics' values and rewards, and the gradient norms before clipping.
@@ -63,21 +61,26 @@ impl std::ops::AddAssign for Losses {
 /// The norm of the gradients of `vars` in `grads`, per chaser (the first axis of each batched
 /// variable), averaged over chasers.
 fn grad_norm(grads: &candle_core::backprop::GradStore, vars: &[Var]) -> Result<f64> {
-    let mut sq = [0f64; N];
+    let n = vars.first().map_or(1, |v| v.dims()[0]);
+    let mut sq = vec![0f64; n];
     for var in vars {
         if let Some(g) = grads.get(var.as_tensor()) {
-            let per: Vec<f32> = g.sqr()?.reshape((N, ()))?.sum(1)?.to_vec1()?;
+            let per: Vec<f32> = g.sqr()?.reshape((n, ()))?.sum(1)?.to_vec1()?;
             for (s, p) in sq.iter_mut().zip(per) {
                 *s += p as f64;
             }
         }
     }
-    Ok(sq.iter().map(|s| s.sqrt()).sum::<f64>() / N as f64)
+    Ok(sq.iter().map(|s| s.sqrt()).sum::<f64>() / n as f64)
 }
 
 /// The learners of all chasers: actors, critics, their targets and optimizers.
 pub struct Maddpg {
     cfg: TrainConfig,
+    team: Team,
+    /// Chasers, and floats of one chaser's observation.
+    n: usize,
+    od: usize,
     pub actor_vm: VarMap,
     pub critic_vm: VarMap,
     pub target_actor_vm: VarMap,
@@ -109,37 +112,36 @@ pub struct Maddpg {
     scratch: Scratch,
 }
 
-/// Widths of an actor.
-pub fn actor_dims(hidden: usize) -> [usize; 4] {
-    [OBS_DIM, hidden, hidden, ACT_DIM]
+/// Widths of an actor for `team`'s chasers.
+pub fn actor_dims(team: Team, hidden: usize) -> [usize; 4] {
+    [obs_dim(team), hidden, hidden, ACT_DIM]
 }
 
 /// Widths of a centralised critic: every observation and every action in, one value out.
-pub fn critic_dims(hidden: usize) -> [usize; 4] {
-    [N * (OBS_DIM + ACT_DIM), hidden, hidden, 1]
-}
-
-fn mlp(vm: &VarMap, prefix: &str, dims: &[usize]) -> Result<BatchedMlp> {
-    mlp_in(vm, prefix, N, dims)
+pub fn critic_dims(team: Team, hidden: usize) -> [usize; 4] {
+    [team.chasers * (obs_dim(team) + ACT_DIM), hidden, hidden, 1]
 }
 
 impl Maddpg {
-    /// Fresh networks drawn from `rng`; the targets start as copies.
-    pub fn new(cfg: &TrainConfig, rng: &mut Rng) -> Result<Maddpg> {
-        let (ad, cd) = (actor_dims(cfg.hidden), critic_dims(cfg.hidden));
+    /// Fresh networks for `team`'s chasers (one actor and one critic each) drawn from `rng`;
+    /// the targets start as copies.
+    pub fn new(cfg: &TrainConfig, team: Team, rng: &mut Rng) -> Result<Maddpg> {
+        let (n, od) = (team.chasers, obs_dim(team));
+        let mlp = |vm: &VarMap, prefix: &str, dims: &[usize]| mlp_in(vm, prefix, n, dims);
+        let (ad, cd) = (actor_dims(team, cfg.hidden), critic_dims(team, cfg.hidden));
         let actor_vm = VarMap::new();
-        init_mlp(&actor_vm, "actor", N, &ad, rng)?;
+        init_mlp(&actor_vm, "actor", n, &ad, rng)?;
         let critic_vm = VarMap::new();
-        init_mlp(&critic_vm, "critic", N, &cd, rng)?;
+        init_mlp(&critic_vm, "critic", n, &cd, rng)?;
         let target_actor_vm = copy_vars(&actor_vm)?;
         let target_critic_vm = copy_vars(&critic_vm)?;
-        let mut own = vec![0f32; N * N * ACT_DIM];
-        for i in 0..N {
+        let mut own = vec![0f32; n * n * ACT_DIM];
+        for i in 0..n {
             for k in 0..ACT_DIM {
-                own[i * N * ACT_DIM + i * ACT_DIM + k] = 1.0;
+                own[i * n * ACT_DIM + i * ACT_DIM + k] = 1.0;
             }
         }
-        let own_slots = Tensor::from_vec(own, (N, 1, N * ACT_DIM), &Device::Cpu)?;
+        let own_slots = Tensor::from_vec(own, (n, 1, n * ACT_DIM), &Device::Cpu)?;
         let other_slots = own_slots.affine(-1.0, 1.0)?;
         let vars = |vm: &VarMap| {
             sorted_vars(vm)
@@ -151,7 +153,7 @@ impl Maddpg {
         // Drawn after everything else, so that runs without it keep their random stream.
         let (critic2_vm, target_critic2_vm) = if cfg.twin_critics {
             let vm = VarMap::new();
-            init_mlp(&vm, "critic2", N, &cd, rng)?;
+            init_mlp(&vm, "critic2", n, &cd, rng)?;
             let target = copy_vars(&vm)?;
             (Some(vm), Some(target))
         } else {
@@ -161,6 +163,9 @@ impl Maddpg {
         let both: Vec<Var> = critic_vars.iter().chain(&critic2_vars).cloned().collect();
         Ok(Maddpg {
             cfg: *cfg,
+            team,
+            n,
+            od,
             actor: mlp(&actor_vm, "actor", &ad)?,
             critic: mlp(&critic_vm, "critic", &cd)?,
             target_actor: mlp(&target_actor_vm, "actor", &ad)?,
@@ -187,8 +192,9 @@ impl Maddpg {
     /// Every chaser's deterministic action `tanh(mu_i(o_i))` for one step (`obs`: `N * OBS`),
     /// on the engine `train.engine` names.
     pub fn act(&self, obs: &[f32]) -> Result<Vec<f32>> {
+        let (n, od) = (self.n, self.od);
         if self.cfg.engine == Engine::Candle {
-            let x = Tensor::from_slice(obs, (N, 1, OBS_DIM), &Device::Cpu)?;
+            let x = Tensor::from_slice(obs, (n, 1, od), &Device::Cpu)?;
             return Ok(self.actor.forward(&x)?.tanh()?.flatten_all()?.to_vec1()?);
         }
         let mut cache = self.actor_cache.borrow_mut();
@@ -196,24 +202,29 @@ impl Maddpg {
             *cache = Some(Layers::read(
                 &self.actor_vm,
                 "actor",
-                N,
-                &actor_dims(self.cfg.hidden),
+                n,
+                &actor_dims(self.team(), self.cfg.hidden),
             )?);
         }
         let layers = cache.as_ref().expect("filled above");
-        let mut out = Vec::with_capacity(N * ACT_DIM);
+        let mut out = Vec::with_capacity(n * ACT_DIM);
         let mut s = Scratch::default(); // one set of buffers for the three chasers
-        for i in 0..N {
+        for i in 0..n {
             let x = View {
                 data: obs,
-                offset: i * OBS_DIM,
-                stride: OBS_DIM,
+                offset: i * od,
+                stride: od,
             };
             let t = forward(layers, i, x, 1, &mut s);
             out.extend(t.output().iter().map(|v| v.tanh()));
             s.recycle(t);
         }
         Ok(out)
+    }
+
+    /// How many chasers learn, and the size of their observations.
+    pub fn team(&self) -> Team {
+        self.team
     }
 
     /// Forgets the actors' parameters that [`Maddpg::act`] keeps between calls; call it after
@@ -239,24 +250,25 @@ impl Maddpg {
 
     /// One update round on candle: every critic, every actor, then the targets.
     pub fn update(&mut self, b: &Batch) -> Result<Losses> {
+        let (n, od) = (self.n, self.od);
         self.actors_changed();
         let dev = &Device::Cpu;
         let bs = b.size;
-        let obs = Tensor::from_slice(&b.obs, (bs, N * OBS_DIM), dev)?;
-        let next = Tensor::from_slice(&b.next_obs, (bs, N * OBS_DIM), dev)?;
-        let act = Tensor::from_slice(&b.act, (bs, N * ACT_DIM), dev)?;
+        let obs = Tensor::from_slice(&b.obs, (bs, n * od), dev)?;
+        let next = Tensor::from_slice(&b.next_obs, (bs, n * od), dev)?;
+        let act = Tensor::from_slice(&b.act, (bs, n * ACT_DIM), dev)?;
         let per_chaser = |x: &Tensor| -> Result<Tensor> {
-            Ok(x.reshape((bs, N, OBS_DIM))?.transpose(0, 1)?.contiguous()?)
+            Ok(x.reshape((bs, n, od))?.transpose(0, 1)?.contiguous()?)
         };
         let (obs_n, next_n) = (per_chaser(&obs)?, per_chaser(&next)?);
-        let rew = Tensor::from_slice(&b.rew, (bs, N), dev)?
+        let rew = Tensor::from_slice(&b.rew, (bs, n), dev)?
             .t()?
             .unsqueeze(2)?; // [N, B, 1]
         let not_done = Tensor::from_slice(&b.terminated, (1, bs, 1), dev)?.affine(-1.0, 1.0)?;
 
         // 1. Critic, eq. 8. The bootstrap is masked on `terminated` only.
         let next_act = self.target_actor.forward(&next_n)?.tanh()?; // [N, B, 2]
-        let next_act = next_act.transpose(0, 1)?.reshape((bs, N * ACT_DIM))?;
+        let next_act = next_act.transpose(0, 1)?.reshape((bs, n * ACT_DIM))?;
         let q_next = self
             .target_critic
             .forward(&Tensor::cat(&[&next, &next_act], 1)?.unsqueeze(0)?)?;
@@ -267,28 +279,28 @@ impl Maddpg {
         let q_mean = q.mean_all()?.to_scalar::<f32>()? as f64;
         let critic_loss = (q - y)?.sqr()?.mean_all()?;
         // Each critic has its own parameters: the sum of per-chaser means is N x the mean.
-        let mut grads = (&critic_loss * N as f64)?.backward()?;
+        let mut grads = (&critic_loss * n as f64)?.backward()?;
         let critic_grad = grad_norm(&grads, &self.critic_vars)?;
         clip_grad_norm(&mut grads, &self.critic_vars, self.cfg.grad_clip)?;
         self.critic_opt.step(&grads)?;
 
         // 2. Actor, eq. 7: chaser i's action slots take mu_i(o_i), the others stay as sampled.
         let pre = self.actor.forward(&obs_n)?; // [N, B, 2]
-        let mu = pre.tanh()?.repeat((1, 1, N))?; // [N, B, N * 2]
+        let mu = pre.tanh()?.repeat((1, 1, n))?; // [N, B, N * 2]
         let joint_act = act
             .unsqueeze(0)?
             .broadcast_mul(&self.other_slots)?
             .add(&mu.broadcast_mul(&self.own_slots)?)?;
         let joint_obs = obs
             .unsqueeze(0)?
-            .broadcast_as((N, bs, N * OBS_DIM))?
+            .broadcast_as((n, bs, n * od))?
             .contiguous()?;
         let q = self
             .critic
             .forward(&Tensor::cat(&[&joint_obs, &joint_act], D::Minus1)?)?;
         let actor_loss =
             ((q.mean_all()? * -1.0)? + (pre.sqr()?.mean_all()? * self.cfg.actor_reg)?)?;
-        let mut grads = (&actor_loss * N as f64)?.backward()?;
+        let mut grads = (&actor_loss * n as f64)?.backward()?;
         let actor_grad = grad_norm(&grads, &self.actor_vars)?;
         clip_grad_norm(&mut grads, &self.actor_vars, self.cfg.grad_clip)?;
         self.actor_opt.step(&grads)?;
@@ -308,9 +320,10 @@ impl Maddpg {
 
     /// The critic's values `Q_i(o, a)` for a batch, `[N][B]` (tests and diagnostics).
     pub fn q_values(&self, b: &Batch) -> Result<Vec<Vec<f32>>> {
+        let (n, od) = (self.n, self.od);
         let dev = &Device::Cpu;
-        let obs = Tensor::from_slice(&b.obs, (b.size, N * OBS_DIM), dev)?;
-        let act = Tensor::from_slice(&b.act, (b.size, N * ACT_DIM), dev)?;
+        let obs = Tensor::from_slice(&b.obs, (b.size, n * od), dev)?;
+        let act = Tensor::from_slice(&b.act, (b.size, n * ACT_DIM), dev)?;
         let q = self
             .critic
             .forward(&Tensor::cat(&[&obs, &act], 1)?.unsqueeze(0)?)?;

@@ -8,7 +8,8 @@
 //! 0.9, `10 (x - 0.9)` below 1 and `min(e^(2x - 2), 10)` beyond. It is the ablation of
 //! docs/RESULTS.md that asks whether the calibrated scripted target is what makes the task hard.
 //!
-//! Its observation ([`PREY_OBS_DIM`] values), MPE's good-agent observation in our body model:
+//! Its observation ([`prey_obs_dim`] values, 15 in the paper's world), MPE's good-agent
+//! observation in our body model (for 3 chasers and 2 obstacles; `2 m` and `2 n` values for others):
 //!
 //! | offset | len | field |
 //! |---|---|---|
@@ -20,7 +21,7 @@
 //!
 //! ```
 //! use maddpg_e::config::{Config, TargetBehaviour};
-//! use maddpg_e::prey::{prey_reward, observe_prey, PREY_OBS_DIM};
+//! use maddpg_e::prey::{prey_reward, observe_prey, prey_obs_dim};
 //! use maddpg_e::rng::Rng;
 //! use maddpg_e::scenario::Scenario;
 //! let mut cfg = Config::default();
@@ -28,7 +29,7 @@
 //! let mut sc = Scenario::new(&cfg);
 //! sc.reset(&mut Rng::new(1)); // fixed1: nobody touches the target, which is inside 0.9
 //! assert_eq!(prey_reward(&sc), 0.0);
-//! let mut o = [0.0; PREY_OBS_DIM];
+//! let mut o = vec![0.0; prey_obs_dim(cfg.world.team())];
 //! observe_prey(&sc, &mut o);
 //! assert_eq!(&o[3..5], &[sc.world.movers[3].pos.x as f32, sc.world.movers[3].pos.y as f32]);
 //! ```
@@ -45,17 +46,20 @@ use crate::nets::{
 use crate::replay::ACT_DIM;
 use crate::rng::Rng;
 use crate::scenario::Scenario;
-use crate::world::{N_CHASERS, TARGET};
+use crate::world::{Team, MAX_CHASERS, MAX_OBSTACLES};
 
-/// Length of the prey's observation.
-pub const PREY_OBS_DIM: usize = 15;
-/// One stored transition: obs, action, reward, next obs, terminated.
-const REC: usize = 2 * PREY_OBS_DIM + ACT_DIM + 2;
+/// Length of the prey's observation: `5 + 2 m + 2 n` (15 in the paper's world).
+pub fn prey_obs_dim(team: Team) -> usize {
+    5 + 2 * team.obstacles + 2 * team.chasers
+}
 
-/// Writes the prey's observation (the table above) into `out`.
-pub fn observe_prey(sc: &Scenario, out: &mut [f32; PREY_OBS_DIM]) {
+/// The longest record: obs, action, reward, next obs, terminated in the largest world.
+const MAX_REC: usize = 2 * (5 + 2 * MAX_OBSTACLES + 2 * MAX_CHASERS) + ACT_DIM + 2;
+
+/// Writes the prey's observation (the table above) into `out` ([`prey_obs_dim`] floats).
+pub fn observe_prey(sc: &Scenario, out: &mut [f32]) {
     let w = &sc.world;
-    let me = w.movers[TARGET];
+    let me = *w.target();
     let mut v = vec![
         me.dir.x,
         me.dir.y,
@@ -66,9 +70,10 @@ pub fn observe_prey(sc: &Scenario, out: &mut [f32; PREY_OBS_DIM]) {
     for ob in &w.obstacles {
         v.extend([ob.x - me.pos.x, ob.y - me.pos.y]);
     }
-    for c in &w.movers[..N_CHASERS] {
+    for c in w.chasers() {
         v.extend([c.pos.x - me.pos.x, c.pos.y - me.pos.y]);
     }
+    debug_assert_eq!(v.len(), out.len());
     for (o, x) in out.iter_mut().zip(v) {
         *o = x as f32;
     }
@@ -77,9 +82,10 @@ pub fn observe_prey(sc: &Scenario, out: &mut [f32; PREY_OBS_DIM]) {
 /// MPE simple_tag's good-agent reward in the current state (see the module's text).
 pub fn prey_reward(sc: &Scenario) -> f64 {
     let w = &sc.world;
-    let me = w.movers[TARGET];
+    let me = *w.target();
     let touch = w.cfg.chaser.radius + w.cfg.target.radius;
-    let caught = w.movers[..N_CHASERS]
+    let caught = w
+        .chasers()
         .iter()
         .filter(|c| c.pos.distance(me.pos) < touch)
         .count();
@@ -106,6 +112,9 @@ fn vars(vm: &VarMap) -> Vec<Var> {
 /// The prey's networks, optimizers and replay buffer.
 pub struct Prey {
     cfg: TrainConfig,
+    /// Floats of its observation and of one replay record.
+    od: usize,
+    rec: usize,
     actor_vm: VarMap,
     critic_vm: VarMap,
     target_actor_vm: VarMap,
@@ -116,7 +125,7 @@ pub struct Prey {
     target_critic: BatchedMlp,
     pub actor_opt: Adam,
     pub critic_opt: Adam,
-    /// Records of [`REC`] floats; a ring of `cfg.replay_capacity` once full.
+    /// Records of `rec` floats; a ring of `cfg.replay_capacity` once full.
     replay: Vec<f32>,
     /// The record written next.
     replay_next: usize,
@@ -124,9 +133,10 @@ pub struct Prey {
 
 impl Prey {
     /// A prey with fresh networks (drawn from `rng`) and the chasers' hyperparameters.
-    pub fn new(cfg: &TrainConfig, rng: &mut Rng) -> Result<Prey> {
-        let ad = [PREY_OBS_DIM, cfg.hidden, cfg.hidden, ACT_DIM];
-        let cd = [PREY_OBS_DIM + ACT_DIM, cfg.hidden, cfg.hidden, 1];
+    pub fn new(cfg: &TrainConfig, team: Team, rng: &mut Rng) -> Result<Prey> {
+        let od = prey_obs_dim(team);
+        let ad = [od, cfg.hidden, cfg.hidden, ACT_DIM];
+        let cd = [od + ACT_DIM, cfg.hidden, cfg.hidden, 1];
         let actor_vm = VarMap::new();
         init_mlp(&actor_vm, "prey_actor", 1, &ad, rng)?;
         let critic_vm = VarMap::new();
@@ -134,6 +144,8 @@ impl Prey {
         let (target_actor_vm, target_critic_vm) = (copy_vars(&actor_vm)?, copy_vars(&critic_vm)?);
         Ok(Prey {
             cfg: *cfg,
+            od,
+            rec: 2 * od + ACT_DIM + 2,
             actor: mlp(&actor_vm, "prey_actor", &ad)?,
             critic: mlp(&critic_vm, "prey_critic", &cd)?,
             target_actor: mlp(&target_actor_vm, "prey_actor", &ad)?,
@@ -150,15 +162,15 @@ impl Prey {
     }
 
     /// The actor's deterministic action, in [-1, 1]^2.
-    pub fn act(&self, obs: &[f32; PREY_OBS_DIM]) -> Result<[f32; 2]> {
-        let x = Tensor::from_slice(obs, (1, 1, PREY_OBS_DIM), &Device::Cpu)?;
+    pub fn act(&self, obs: &[f32]) -> Result<[f32; 2]> {
+        let x = Tensor::from_slice(obs, (1, 1, self.od), &Device::Cpu)?;
         let a: Vec<f32> = self.actor.forward(&x)?.tanh()?.flatten_all()?.to_vec1()?;
         Ok([a[0], a[1]])
     }
 
     /// Transitions stored.
     pub fn len(&self) -> usize {
-        self.replay.len() / REC
+        self.replay.len() / self.rec
     }
 
     /// Whether no transition is stored.
@@ -167,27 +179,21 @@ impl Prey {
     }
 
     /// Stores one transition.
-    pub fn push(
-        &mut self,
-        obs: &[f32; PREY_OBS_DIM],
-        act: [f32; 2],
-        rew: f64,
-        next: &[f32; PREY_OBS_DIM],
-        terminated: bool,
-    ) {
+    pub fn push(&mut self, obs: &[f32], act: [f32; 2], rew: f64, next: &[f32], terminated: bool) {
         // One record on the stack: this runs at every environment step.
-        let d = PREY_OBS_DIM;
-        let mut rec = [0f32; REC];
+        let (d, len) = (self.od, self.rec);
+        let mut buf = [0f32; MAX_REC];
+        let rec = &mut buf[..len];
         rec[..d].copy_from_slice(obs);
         rec[d..d + ACT_DIM].copy_from_slice(&act);
         rec[d + ACT_DIM] = rew as f32;
-        rec[d + ACT_DIM + 1..REC - 1].copy_from_slice(next);
-        rec[REC - 1] = terminated as u8 as f32;
+        rec[d + ACT_DIM + 1..len - 1].copy_from_slice(next);
+        rec[len - 1] = terminated as u8 as f32;
         if self.len() < self.cfg.replay_capacity {
-            self.replay.extend_from_slice(&rec);
+            self.replay.extend_from_slice(rec);
         } else {
-            let at = self.replay_next * REC;
-            self.replay[at..at + REC].copy_from_slice(&rec);
+            let at = self.replay_next * len;
+            self.replay[at..at + len].copy_from_slice(rec);
         }
         self.replay_next = (self.replay_next + 1) % self.cfg.replay_capacity;
     }
@@ -199,17 +205,17 @@ impl Prey {
         if self.is_empty() {
             return Err(Error::Input("the prey's replay buffer is empty".into()));
         }
-        let (bs, d) = (self.cfg.batch_size, PREY_OBS_DIM);
+        let (bs, d, len) = (self.cfg.batch_size, self.od, self.rec);
         let mut cols = [Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new()];
         for _ in 0..bs {
-            let at = rng.below(self.len()) * REC;
-            let r = &self.replay[at..at + REC];
+            let at = rng.below(self.len()) * len;
+            let r = &self.replay[at..at + len];
             let parts = [
                 &r[..d],
                 &r[d..d + ACT_DIM],
                 &r[d + ACT_DIM..d + ACT_DIM + 1],
                 &r[d + ACT_DIM + 1..2 * d + ACT_DIM + 1],
-                &r[REC - 1..],
+                &r[len - 1..],
             ];
             for (c, p) in cols.iter_mut().zip(parts) {
                 c.extend_from_slice(p);
@@ -271,19 +277,20 @@ impl Prey {
     }
 
     /// The length of one replay record.
-    pub fn record_len() -> usize {
-        REC
+    pub fn record_len(&self) -> usize {
+        self.rec
     }
 
     /// Restores the replay buffer from [`Prey::replay_raw`]'s parts.
     pub fn restore_replay(&mut self, data: Vec<f32>, next: usize) -> Result<()> {
-        let len = data.len() / REC;
-        if data.len() % REC != 0
+        let rec = self.rec;
+        let len = data.len() / rec;
+        if data.len() % rec != 0
             || len > self.cfg.replay_capacity
             || next >= self.cfg.replay_capacity.max(1)
         {
             return Err(Error::Checkpoint(format!(
-                "the prey's replay ({} floats, next {next}) does not fit records of {REC} and a capacity of {}",
+                "the prey's replay ({} floats, next {next}) does not fit records of {rec} and a capacity of {}",
                 data.len(),
                 self.cfg.replay_capacity
             )));

@@ -1,13 +1,15 @@
 //! The replay buffer: one flat `f32` ring of joint transitions, sampled with the trainer's RNG.
 //!
-//! A record is `obs [N * OBS] | act [N * 2] | rew [N] | next_obs [N * OBS] | terminated [1]`.
+//! A record is `obs [N * OBS] | act [N * 2] | rew [N] | next_obs [N * OBS] | terminated [1]`
+//! for `N` chasers with observations of `OBS` floats ([`crate::obs::obs_dim`]).
 //! No tensor is made per transition: a sample gathers rows into one contiguous [`Batch`], which
 //! becomes a handful of tensors per update. Memory grows with use up to the capacity.
 //!
 //! ```
 //! use maddpg_e::replay::{Replay, Transition};
 //! use maddpg_e::rng::Rng;
-//! let mut rb = Replay::new(2);
+//! use maddpg_e::world::Team;
+//! let mut rb = Replay::new(2, Team::default()); // 3 chasers, 18 floats each
 //! let t = Transition { obs: &[0.0; 54], act: &[0.0; 6], rew: &[1.0; 3], next_obs: &[0.0; 54], terminated: false };
 //! for _ in 0..3 { rb.push(&t); }
 //! assert_eq!(rb.len(), 2); // the oldest was overwritten
@@ -16,15 +18,12 @@
 //! ```
 
 use crate::error::{Error, Result};
-use crate::obs::OBS_DIM;
+use crate::obs::obs_dim;
 use crate::rng::Rng;
-use crate::world::N_CHASERS;
+use crate::world::Team;
 
 /// Floats of one chaser's action.
 pub const ACT_DIM: usize = 2;
-const OBS_ALL: usize = N_CHASERS * OBS_DIM;
-const ACT_ALL: usize = N_CHASERS * ACT_DIM;
-const REC: usize = 2 * OBS_ALL + ACT_ALL + N_CHASERS + 1;
 
 /// One joint transition, borrowed.
 pub struct Transition<'a> {
@@ -64,16 +63,28 @@ pub struct Replay {
     capacity: usize,
     len: usize,
     next: usize,
+    /// Chasers, and floats of their joint observation and joint action.
+    chasers: usize,
+    obs_all: usize,
+    act_all: usize,
+    /// Floats per record.
+    rec: usize,
 }
 
 impl Replay {
-    /// An empty buffer for `capacity` transitions.
-    pub fn new(capacity: usize) -> Replay {
+    /// An empty buffer for `capacity` joint transitions of `team`'s chasers.
+    pub fn new(capacity: usize, team: Team) -> Replay {
+        let n = team.chasers;
+        let (obs_all, act_all) = (n * obs_dim(team), n * ACT_DIM);
         Replay {
             data: Vec::new(),
             capacity,
             len: 0,
             next: 0,
+            chasers: n,
+            obs_all,
+            act_all,
+            rec: 2 * obs_all + act_all + n + 1,
         }
     }
 
@@ -90,50 +101,53 @@ impl Replay {
     /// The stored records (`len` of them, [`Replay::record_len`] floats each) and the slot
     /// written next, for a checkpoint.
     pub fn raw(&self) -> (&[f32], usize) {
-        (&self.data[..self.len * REC], self.next)
+        (&self.data[..self.len * self.rec], self.next)
     }
 
     /// Floats per stored transition.
-    pub fn record_len() -> usize {
-        REC
+    pub fn record_len(&self) -> usize {
+        self.rec
     }
 
     /// A buffer of `capacity` holding `data` (whole records, see [`Replay::raw`]) with `next`
     /// the slot written next; refuses sizes that do not fit.
-    pub fn from_raw(capacity: usize, data: Vec<f32>, next: usize) -> Result<Replay> {
-        let len = data.len() / REC;
-        if data.len() % REC != 0
+    pub fn from_raw(capacity: usize, team: Team, data: Vec<f32>, next: usize) -> Result<Replay> {
+        let empty = Replay::new(capacity, team);
+        let rec = empty.rec;
+        let len = data.len() / rec;
+        if data.len() % rec != 0
             || len > capacity
             || next >= capacity.max(1)
             || (len < capacity && next != len)
         {
             return Err(Error::Checkpoint(format!(
-                "replay state of {} floats (next {next}) does not fit a buffer of {capacity} records of {REC}",
+                "replay state of {} floats (next {next}) does not fit a buffer of {capacity} records of {rec}",
                 data.len()
             )));
         }
         Ok(Replay {
             data,
-            capacity,
             len,
             next,
+            ..empty
         })
     }
 
     /// Stores `t`, overwriting the oldest transition once full.
     pub fn push(&mut self, t: &Transition) {
-        debug_assert_eq!(t.obs.len(), OBS_ALL);
-        debug_assert_eq!(t.act.len(), ACT_ALL);
-        debug_assert_eq!(t.rew.len(), N_CHASERS);
-        let at = self.next * REC;
+        let (n, obs_all, act_all, len) = (self.chasers, self.obs_all, self.act_all, self.rec);
+        debug_assert_eq!(t.obs.len(), obs_all);
+        debug_assert_eq!(t.act.len(), act_all);
+        debug_assert_eq!(t.rew.len(), n);
+        let at = self.next * len;
         if at == self.data.len() {
-            self.data.resize(at + REC, 0.0);
+            self.data.resize(at + len, 0.0);
         }
-        let rec = &mut self.data[at..at + REC];
-        let (o, rest) = rec.split_at_mut(OBS_ALL);
-        let (a, rest) = rest.split_at_mut(ACT_ALL);
-        let (r, rest) = rest.split_at_mut(N_CHASERS);
-        let (no, d) = rest.split_at_mut(OBS_ALL);
+        let rec = &mut self.data[at..at + len];
+        let (o, rest) = rec.split_at_mut(obs_all);
+        let (a, rest) = rest.split_at_mut(act_all);
+        let (r, rest) = rest.split_at_mut(n);
+        let (no, d) = rest.split_at_mut(obs_all);
         o.copy_from_slice(t.obs);
         a.copy_from_slice(t.act);
         r.copy_from_slice(t.rew);
@@ -146,21 +160,22 @@ impl Replay {
     /// `size` transitions drawn uniformly with replacement (openai/maddpg's sampler).
     pub fn sample(&self, size: usize, rng: &mut Rng) -> Batch {
         assert!(self.len > 0, "sampling an empty replay buffer");
+        let (n, obs_all, act_all, len) = (self.chasers, self.obs_all, self.act_all, self.rec);
         let mut b = Batch {
             size,
-            obs: Vec::with_capacity(size * OBS_ALL),
-            act: Vec::with_capacity(size * ACT_ALL),
-            rew: Vec::with_capacity(size * N_CHASERS),
-            next_obs: Vec::with_capacity(size * OBS_ALL),
+            obs: Vec::with_capacity(size * obs_all),
+            act: Vec::with_capacity(size * act_all),
+            rew: Vec::with_capacity(size * n),
+            next_obs: Vec::with_capacity(size * obs_all),
             terminated: Vec::with_capacity(size),
         };
         for _ in 0..size {
-            let at = rng.below(self.len) * REC;
-            let rec = &self.data[at..at + REC];
-            let (o, rest) = rec.split_at(OBS_ALL);
-            let (a, rest) = rest.split_at(ACT_ALL);
-            let (r, rest) = rest.split_at(N_CHASERS);
-            let (no, d) = rest.split_at(OBS_ALL);
+            let at = rng.below(self.len) * len;
+            let rec = &self.data[at..at + len];
+            let (o, rest) = rec.split_at(obs_all);
+            let (a, rest) = rest.split_at(act_all);
+            let (r, rest) = rest.split_at(n);
+            let (no, d) = rest.split_at(obs_all);
             b.obs.extend_from_slice(o);
             b.act.extend_from_slice(a);
             b.rew.extend_from_slice(r);

@@ -36,7 +36,6 @@ use serde::{Deserialize, Serialize};
 use crate::config::Config;
 use crate::emotion::EmotionState;
 use crate::error::{Error, Result};
-use crate::replay::Replay;
 use crate::rng::RngState;
 
 /// The metadata's format tag.
@@ -68,10 +67,11 @@ pub struct Parts<'a> {
     pub vars: Vec<(String, Var)>,
     /// Each optimizer's moments in its own order.
     pub moments: Vec<(String, Vec<Tensor>)>,
-    /// The replay buffer's records, flat.
-    pub replay: &'a [f32],
-    /// The learned target's replay records, flat (`task.target = learned`).
-    pub prey_replay: Option<&'a [f32]>,
+    /// The replay buffer's records, flat, and the floats of one record.
+    pub replay: (&'a [f32], usize),
+    /// The learned target's replay records, flat, and the floats of one (`task.target =
+    /// learned`).
+    pub prey_replay: Option<(&'a [f32], usize)>,
 }
 
 /// The tensor that holds the learned target's replay records.
@@ -145,16 +145,15 @@ fn views<'a>(p: &'a Parts<'a>) -> Result<Vec<(String, F32View<'a>)>> {
             out.push((format!("opt.{opt}.{k:04}"), owned(t)?));
         }
     }
-    let rec = Replay::record_len();
+    let (data, rec) = p.replay;
     out.push((
         "replay".into(),
         F32View {
-            shape: vec![p.replay.len() / rec, rec],
-            data: Cow::Borrowed(p.replay),
+            shape: vec![data.len() / rec, rec],
+            data: Cow::Borrowed(data),
         },
     ));
-    if let Some(data) = p.prey_replay {
-        let rec = crate::prey::Prey::record_len();
+    if let Some((data, rec)) = p.prey_replay {
         out.push((
             PREY_REPLAY.into(),
             F32View {

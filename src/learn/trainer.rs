@@ -27,23 +27,20 @@ use crate::frame::push_frame;
 use crate::icm::Icm;
 use crate::maddpg::{Losses, Maddpg};
 use crate::metrics::MetricRow;
-use crate::obs::{observe, OBS_DIM};
-use crate::prey::{observe_prey, prey_reward, Prey, PREY_OBS_DIM};
+use crate::obs::{obs_dim, observe};
+use crate::prey::{observe_prey, prey_obs_dim, prey_reward, Prey};
 use crate::replay::{Replay, Transition};
 use crate::rng::Rng;
 use crate::scenario::Scenario;
 use crate::scripted::Policy;
-use crate::world::N_CHASERS;
-
-const N: usize = N_CHASERS;
 
 /// A transition of the running episode, kept aside until C_m is known (`relabel` timing).
 struct Pending {
     obs: Vec<f32>,
     act: Vec<f32>,
     next: Vec<f32>,
-    ext: [f64; N],
-    env: [f64; N],
+    ext: Vec<f64>,
+    env: Vec<f64>,
     terminated: bool,
 }
 
@@ -76,7 +73,7 @@ pub struct Trainer {
     /// The learned target's DDPG learner (`task.target = learned`).
     pub prey: Option<Prey>,
     /// The learned target's current observation.
-    prey_obs: [f32; PREY_OBS_DIM],
+    prey_obs: Vec<f32>,
     pub emotion: Emotion,
     replay: Replay,
     obs: Vec<f32>,
@@ -101,17 +98,18 @@ impl Trainer {
     pub fn new(cfg: Config) -> Result<Trainer> {
         cfg.validate()?;
         let mut rng = Rng::new(cfg.train.seed);
-        let agents = Maddpg::new(&cfg.train, &mut rng)?;
+        let team = cfg.world.team();
+        let agents = Maddpg::new(&cfg.train, team, &mut rng)?;
         let icm = match cfg.train.algorithm {
             Algorithm::MaddpgIcm => {
                 let fast = cfg.train.engine == Engine::Fast && cfg.train.icm.fast;
-                Some(Icm::new(&cfg.train.icm, fast, &mut rng)?)
+                Some(Icm::new(&cfg.train.icm, team, fast, &mut rng)?)
             }
             _ => None,
         };
         // Drawn after everything else, so that runs without it keep their random stream.
         let prey = match cfg.task.target {
-            TargetBehaviour::Learned => Some(Prey::new(&cfg.train, &mut rng)?),
+            TargetBehaviour::Learned => Some(Prey::new(&cfg.train, team, &mut rng)?),
             _ => None,
         };
         let emotion = Emotion::new(
@@ -121,14 +119,14 @@ impl Trainer {
         );
         let mut tr = Trainer {
             sc: Scenario::new(&cfg),
-            replay: Replay::new(cfg.train.replay_capacity),
+            replay: Replay::new(cfg.train.replay_capacity, team),
             rng,
             agents,
             icm,
             prey,
-            prey_obs: [0.0; PREY_OBS_DIM],
+            prey_obs: vec![0.0; prey_obs_dim(team)],
             emotion,
-            obs: vec![0.0; N * OBS_DIM],
+            obs: vec![0.0; team.chasers * obs_dim(team)],
             pending: Vec::new(),
             sums: EpisodeSums::default(),
             episode: 0,
@@ -267,8 +265,10 @@ impl Trainer {
         for a in &mut act {
             *a = (*a as f64 + self.sums.sigma * self.rng.normal()).clamp(-1.0, 1.0) as f32;
         }
-        let actions: [[f64; 2]; N] =
-            std::array::from_fn(|i| [act[2 * i] as f64, act[2 * i + 1] as f64]);
+        let actions: Vec<[f64; 2]> = act
+            .chunks_exact(2)
+            .map(|a| [a[0] as f64, a[1] as f64])
+            .collect();
         // The learned target acts like a chaser: its actor plus the same noise, clipped.
         let target_act = match &self.prey {
             Some(prey) => {
@@ -280,7 +280,7 @@ impl Trainer {
         let out = self.sc.step(&actions, target_act, &mut self.rng);
         self.last = Some(out);
         if let (Some(prey), Some(a)) = (self.prey.as_mut(), target_act) {
-            let mut next = [0.0; PREY_OBS_DIM];
+            let mut next = vec![0.0; self.prey_obs.len()];
             observe_prey(&self.sc, &mut next);
             let a = a.map(|x| x as f32);
             prey.push(
@@ -292,13 +292,14 @@ impl Trainer {
             );
             self.prey_obs = next;
         }
-        let mut next = vec![0.0; N * OBS_DIM];
+        let mut next = vec![0.0; self.obs.len()];
         observe(&self.sc, &mut next);
         self.total_steps += 1;
 
-        let ext: [f64; N] = std::array::from_fn(|i| out.rewards[i].extrinsic());
-        let env: [f64; N] = std::array::from_fn(|i| out.rewards[i].env());
-        let mean = |v: &[f64; N]| v.iter().sum::<f64>() / N as f64;
+        let n = actions.len();
+        let ext: Vec<f64> = out.rewards[..n].iter().map(|r| r.extrinsic()).collect();
+        let env: Vec<f64> = out.rewards[..n].iter().map(|r| r.env()).collect();
+        let mean = |v: &[f64]| v.iter().sum::<f64>() / n as f64;
         self.sums.ext += mean(&ext);
         self.sums.env += mean(&env);
 
@@ -315,15 +316,15 @@ impl Trainer {
                 });
             }
             alg => {
-                let intrinsic: [f64; N] = match alg {
+                let intrinsic: Vec<f64> = match alg {
                     // eq. 13 with C_{m-1} (causal timing)
-                    Algorithm::MaddpgE => std::array::from_fn(|i| self.sums.causal_c * env[i]),
+                    Algorithm::MaddpgE => env.iter().map(|e| self.sums.causal_c * e).collect(),
                     Algorithm::MaddpgIcm => {
                         let icm = self.icm.as_ref().expect("maddpg-icm has its module");
                         let b = icm.bonus(&self.obs, &act, &next)?;
-                        std::array::from_fn(|i| b[i] as f64)
+                        b.iter().map(|&x| x as f64).collect()
                     }
-                    Algorithm::Maddpg => [0.0; N],
+                    Algorithm::Maddpg => vec![0.0; n],
                 };
                 if alg == Algorithm::MaddpgIcm {
                     self.sums.bonus += mean(&intrinsic);
@@ -354,11 +355,12 @@ impl Trainer {
     }
 
     /// What each critic learns from (SPEC 2): the team mean R(t) for all, or each its own R_i.
-    fn critic_rewards(&self, ext: &[f64; N], intrinsic: &[f64; N]) -> [f32; N] {
-        let total: [f64; N] = std::array::from_fn(|i| ext[i] + intrinsic[i]);
+    fn critic_rewards(&self, ext: &[f64], intrinsic: &[f64]) -> Vec<f32> {
+        let n = ext.len();
+        let total: Vec<f64> = ext.iter().zip(intrinsic).map(|(e, i)| e + i).collect();
         match self.cfg.reward.mode {
-            RewardMode::Team => [(total.iter().sum::<f64>() / N as f64) as f32; N],
-            RewardMode::Individual => total.map(|x| x as f32),
+            RewardMode::Team => vec![(total.iter().sum::<f64>() / n as f64) as f32; n],
+            RewardMode::Individual => total.iter().map(|&x| x as f32).collect(),
         }
     }
 
@@ -391,7 +393,7 @@ impl Trainer {
             _ => 0.0,
         };
         for p in std::mem::take(&mut self.pending) {
-            let intrinsic = p.env.map(|e| coef * e);
+            let intrinsic: Vec<f64> = p.env.iter().map(|e| coef * e).collect();
             let rew = self.critic_rewards(&p.ext, &intrinsic);
             self.replay.push(&Transition {
                 obs: &p.obs,
@@ -462,14 +464,15 @@ impl Trainer {
     pub fn evaluate(&self, episodes: usize, seed: u64, with_frames: bool) -> Result<Evaluation> {
         let chasers = |_: &Scenario, obs: &[f32]| {
             let act = self.agents.act(obs)?;
-            Ok(std::array::from_fn(|i| {
-                [act[2 * i] as f64, act[2 * i + 1] as f64]
-            }))
+            Ok(act
+                .chunks_exact(2)
+                .map(|a| [a[0] as f64, a[1] as f64])
+                .collect())
         };
         // A learned target plays its final actor, without noise, as the chasers do.
         let target = |sc: &Scenario| match &self.prey {
             Some(prey) => {
-                let mut o = [0.0; PREY_OBS_DIM];
+                let mut o = vec![0.0; prey_obs_dim(sc.world.team())];
                 observe_prey(sc, &mut o);
                 Ok(Some(prey.act(&o)?.map(|x| x as f64)))
             }
@@ -480,7 +483,7 @@ impl Trainer {
 
     /// The running training episode's current state as one frame (the page's watch mode).
     pub fn frame(&self) -> Vec<f32> {
-        let mut f = Vec::with_capacity(crate::frame::FRAME_LEN);
+        let mut f = Vec::with_capacity(crate::frame::frame_len(self.cfg.world.team()));
         push_frame(&self.sc, self.episode + 1, self.last.as_ref(), &mut f);
         f
     }
@@ -534,7 +537,7 @@ impl Trainer {
             ]);
         }
         let (prey_replay, prey_replay_next) = match &self.prey {
-            Some(p) => (Some(p.replay_raw().0), p.replay_raw().1),
+            Some(p) => (Some((p.replay_raw().0, p.record_len())), p.replay_raw().1),
             None => (None, 0),
         };
         Ok(crate::snapshot::Parts {
@@ -557,7 +560,7 @@ impl Trainer {
                 .iter()
                 .map(|(n, o)| (n.to_string(), o.moments()))
                 .collect(),
-            replay,
+            replay: (replay, self.replay.record_len()),
             prey_replay,
         })
     }
@@ -601,7 +604,12 @@ impl Trainer {
             })?;
             prey.restore_replay(data, st.prey_replay_next)?;
         }
-        tr.replay = Replay::from_raw(tr.cfg.train.replay_capacity, snap.replay, st.replay_next)?;
+        tr.replay = Replay::from_raw(
+            tr.cfg.train.replay_capacity,
+            tr.cfg.world.team(),
+            snap.replay,
+            st.replay_next,
+        )?;
         tr.rng = Rng::from_state(&st.rng);
         tr.emotion.restore(&st.emotion);
         tr.episode = st.episode;
@@ -614,6 +622,16 @@ impl Trainer {
     /// Loads weights saved by [`Trainer::save_checkpoint`] of a same-shaped model; on any
     /// mismatch or corruption returns an error and changes nothing.
     pub fn load_checkpoint(&mut self, bytes: &[u8]) -> Result<()> {
+        let (theirs, ours) = (
+            crate::checkpoint::read_config(bytes)?.world.team(),
+            self.cfg.world.team(),
+        );
+        if theirs != ours {
+            return Err(crate::Error::Checkpoint(format!(
+                "the model is for {} chasers and {} obstacles, this run has {} and {}: start a run with world.chasers = {} and world.obstacles = {} to load it",
+                theirs.chasers, theirs.obstacles, ours.chasers, ours.obstacles, theirs.chasers, theirs.obstacles
+            )));
+        }
         let loaded = crate::checkpoint::load_into(bytes, &self.named_vars()).map(|_| ());
         // Even a refused checkpoint may have been read in part: never act on stale weights.
         self.agents.actors_changed();

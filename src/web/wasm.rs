@@ -11,11 +11,10 @@ use crate::config::{Config, TargetBehaviour};
 use crate::emotion::Emotion;
 use crate::frame::push_frame;
 use crate::metrics::METRIC_COLUMNS;
-use crate::obs::{observe, OBS_DIM};
+use crate::obs::{obs_dim, observe};
 use crate::rng::Rng;
 use crate::scenario::Scenario;
 use crate::trainer::Trainer;
-use crate::world::N_CHASERS;
 
 fn js(e: crate::Error) -> JsError {
     JsError::new(&e.to_string())
@@ -57,7 +56,7 @@ pub fn emotion_sequence(config_json: &str, inputs: Vec<f64>) -> Result<Vec<f64>,
         cfg.emotion,
         cfg.reward.search_bonus,
         cfg.reward.obstacle_penalty,
-        N_CHASERS,
+        cfg.world.chasers,
         &inputs,
     )
     .map_err(js)
@@ -160,6 +159,12 @@ impl Playground {
         self.tr.cfg.to_json()
     }
 
+    /// The layouts of this run's world (its frames hold `world.chasers` chasers and
+    /// `world.obstacles` obstacles), as [`schema`] gives them for the paper's world.
+    pub fn schema_json(&self) -> String {
+        crate::schema::schema_json_for(&self.tr.cfg)
+    }
+
     /// The model as safetensors bytes (weights and config).
     pub fn save_model(&self) -> Result<Vec<u8>, JsError> {
         self.tr.save_checkpoint().map_err(js)
@@ -193,16 +198,20 @@ impl Playground {
             self.play_start(1);
         }
         let play = self.play.as_mut().expect("play started");
-        let mut obs = vec![0f32; N_CHASERS * OBS_DIM];
+        let team = play.sc.world.team();
+        let mut obs = vec![0f32; team.chasers * obs_dim(team)];
         observe(&play.sc, &mut obs);
         let act = self.tr.agents.act(&obs).map_err(js)?;
-        let chasers = std::array::from_fn(|i| [act[2 * i] as f64, act[2 * i + 1] as f64]);
+        let chasers: Vec<[f64; 2]> = act
+            .chunks_exact(2)
+            .map(|a| [a[0] as f64, a[1] as f64])
+            .collect();
         let dir = DVec2::new(dx, dy);
         let target = play
             .sc
             .steer(dir, if dir == DVec2::ZERO { 0.0 } else { 1.0 });
         let out = play.sc.step(&chasers, Some(target), &mut play.rng);
-        let mut frame = Vec::with_capacity(crate::frame::FRAME_LEN);
+        let mut frame = Vec::with_capacity(crate::frame::frame_len(team));
         push_frame(&play.sc, play.episode, Some(&out), &mut frame);
         if out.terminated || out.truncated {
             let counts = play.sc.tally.counts();

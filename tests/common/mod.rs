@@ -10,7 +10,7 @@ pub const OBS: usize = 3 * 18;
 /// every `terminal_every`-th one terminal, drawn back as a batch.
 pub fn random_batch(size: usize, seed: u64, terminal_every: usize) -> Batch {
     let mut rng = Rng::new(seed);
-    let mut rb = Replay::new(size);
+    let mut rb = Replay::new(size, maddpg_e::world::Team::default());
     let (mut o, mut a, mut n, mut r) = (vec![0f32; OBS], vec![0f32; 6], vec![0f32; OBS], [0f32; 3]);
     for k in 0..size {
         rng.fill_uniform(&mut o, 1.0);

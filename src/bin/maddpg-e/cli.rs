@@ -130,7 +130,9 @@ enum Command {
         #[arg(long)]
         out: Option<PathBuf>,
         /// One part alone, one JSON line: `update` (rounds/s at --batch over --rounds, on
-        /// --engine) or `env` (--steps environment steps of --dynamics, against MPE2's).
+        /// --engine), `env` (--steps environment steps of --dynamics, against MPE2's) or
+        /// `scaling` (env steps/s, update rounds/s and act latency for 2 to 8 chasers, one
+        /// line per count, at --scale).
         #[arg(long, value_name = "PART")]
         only: Option<String>,
         /// With --only update.
@@ -175,8 +177,12 @@ struct ConfigArgs {
 }
 
 impl ConfigArgs {
-    fn resolve(&self) -> Result<Config, Error> {
+    /// The preset with `--experiment`'s start, then `--config`, `--episodes`, `--criterion`
+    /// and the `--set`s over it. The start comes first: whether a world's counts fit a start
+    /// (Table 3 places 3 chasers and 2 obstacles) is checked at every `--set`.
+    fn resolve(&self, experiment: &str) -> Result<Config, Error> {
         let mut cfg = Config::preset(&self.preset)?;
+        cfg.task.start = Start::parse(experiment)?;
         if let Some(path) = &self.config {
             let text = std::fs::read_to_string(path).map_err(|e| {
                 Error::Input(format!("cannot read --config {}: {e}", path.display()))
@@ -270,7 +276,7 @@ fn run(cmd: Command) -> Result<i32, Error> {
             force,
             config,
         } => {
-            let mut cfg = config.resolve()?;
+            let mut cfg = config.resolve(&experiment)?;
             cfg.train.algorithm = Algorithm::parse(&algo)?;
             cfg.task.start = Start::parse(&experiment)?;
             cfg.train.seed = seed;
@@ -310,8 +316,7 @@ fn run(cmd: Command) -> Result<i32, Error> {
                 return compare::run_local(&req, &dir, jobs, Existing::Resume);
             }
             let out = out.expect("clap requires --out here");
-            let mut cfg = config.resolve()?;
-            cfg.task.start = Start::parse(&experiment)?;
+            let cfg = config.resolve(&experiment)?;
             let req = Request {
                 experiment,
                 episodes: cfg.train.episodes,
@@ -390,6 +395,7 @@ fn run(cmd: Command) -> Result<i32, Error> {
                 };
                 for f in maddpg_e::experiments::trajectory::write(
                     &ev.frames,
+                    cfg.world.team(),
                     cfg.world.arena_half,
                     &title,
                     base,
@@ -428,22 +434,31 @@ fn run(cmd: Command) -> Result<i32, Error> {
             dynamics,
             seed,
         } => {
+            if !(scale.is_finite() && scale > 0.0 && scale <= 100.0) {
+                return Err(Error::Input(format!(
+                    "--scale = {scale} is outside (0, 100]"
+                )));
+            }
             match only.as_deref() {
                 None => {}
                 Some("update") => {
                     return crate::bench::bench_update(batch, rounds, &engine).map(|_| 0)
                 }
                 Some("env") => return crate::bench::bench_env(steps, &dynamics, seed).map(|_| 0),
+                Some("scaling") => {
+                    let t0 = std::time::Instant::now();
+                    let clock = move || t0.elapsed().as_secs_f64();
+                    let counts: Vec<usize> = (2..=maddpg_e::world::MAX_CHASERS).collect();
+                    for row in maddpg_e::experiments::bench::scaling(&clock, scale, &counts)? {
+                        println!("{row}");
+                    }
+                    return Ok(0);
+                }
                 Some(other) => {
                     return Err(Error::Input(format!(
-                        "--only = {other} is not one of update, env"
+                        "--only = {other} is not one of update, env, scaling"
                     )))
                 }
-            }
-            if !(scale.is_finite() && scale > 0.0 && scale <= 100.0) {
-                return Err(Error::Input(format!(
-                    "--scale = {scale} is outside (0, 100]"
-                )));
             }
             let t0 = std::time::Instant::now();
             let clock = move || t0.elapsed().as_secs_f64();

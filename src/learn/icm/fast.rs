@@ -5,11 +5,10 @@
 
 use candle_core::backprop::GradStore;
 
-use super::{Icm, N};
+use super::Icm;
 use crate::error::Result;
 use crate::fastmlp::{backward, forward, store_grads, Grads, Layers, Scratch, View};
 use crate::nets::clip_grad_norm;
-use crate::obs::OBS_DIM;
 use crate::replay::{Batch, ACT_DIM};
 
 /// Row-major `rows x (a + b)` from the rows of two `rows x a` and `rows x b` views.
@@ -43,12 +42,13 @@ fn add_grads(acc: &mut Grads, g: &Grads) {
 impl Icm {
     fn layers(&self, which: usize) -> Result<Layers> {
         let (name, dims) = &self.dims[which];
-        Layers::read(&self.vm, name, N, dims)
+        Layers::read(&self.vm, name, self.n, dims)
     }
 
     /// [`Icm::bonus`] on the one-row passes, over a copy of the parameters read once after each
     /// change: `eta * 0.5 |f(phi(o), a) - phi(o')|^2` per chaser.
     pub fn bonus_fast(&self, obs: &[f32], act: &[f32], next: &[f32]) -> Result<Vec<f32>> {
+        let (nc, od) = (self.n, self.od);
         let f = self.cfg.feature;
         let mut cache = self.cache.borrow_mut();
         if cache.is_none() {
@@ -56,13 +56,13 @@ impl Icm {
         }
         let [encoder, model] = cache.as_ref().expect("filled above");
         let mut s = Scratch::default();
-        let mut out = Vec::with_capacity(N);
+        let mut out = Vec::with_capacity(nc);
         let mut joint = vec![0f32; f + ACT_DIM];
-        for i in 0..N {
+        for i in 0..nc {
             let at = |data| View {
                 data,
-                offset: i * OBS_DIM,
-                stride: OBS_DIM,
+                offset: i * od,
+                stride: od,
             };
             let phi = forward(encoder, i, at(obs), 1, &mut s);
             let phi_next = forward(encoder, i, at(next), 1, &mut s);
@@ -90,23 +90,20 @@ impl Icm {
     /// the inverse and forward models into both encodings, then through the encoder twice.
     pub fn update_fast(&mut self, b: &Batch, grad_clip: f64) -> Result<f64> {
         self.params_changed();
+        let (nc, od) = (self.n, self.od);
         let (bs, f) = (b.size, self.cfg.feature);
         let beta = self.cfg.beta as f32;
         let (encoder, inverse, model) = (self.layers(0)?, self.layers(1)?, self.layers(2)?);
         let mut s = Scratch::default();
         let mut grads: [Vec<Grads>; 3] = Default::default();
         let (mut l_inv, mut l_fwd) = (0f64, 0f64);
-        for i in 0..N {
+        for i in 0..nc {
             let per = |data, d| View {
                 data,
                 offset: i * d,
-                stride: N * d,
+                stride: nc * d,
             };
-            let (o, a, n) = (
-                per(&b.obs, OBS_DIM),
-                per(&b.act, ACT_DIM),
-                per(&b.next_obs, OBS_DIM),
-            );
+            let (o, a, n) = (per(&b.obs, od), per(&b.act, ACT_DIM), per(&b.next_obs, od));
             let phi = forward(&encoder, i, o, bs, &mut s);
             let phi_next = forward(&encoder, i, n, bs, &mut s);
             let fwd_in = concat(whole(phi.output(), f), f, a, ACT_DIM, bs);
@@ -182,7 +179,7 @@ impl Icm {
         }
         clip_grad_norm(&mut store, &self.vars, grad_clip)?;
         self.opt.step(&store)?;
-        let rows = (N * bs) as f64;
+        let rows = (nc * bs) as f64;
         let beta = self.cfg.beta;
         Ok((1.0 - beta) * l_inv / (rows * ACT_DIM as f64) + beta * l_fwd / rows)
     }

@@ -9,21 +9,21 @@ use candle_core::backprop::GradStore;
 use candle_core::Var;
 use candle_nn::VarMap;
 
-use super::{actor_dims, critic_dims, grad_norm, Losses, Maddpg, N};
+use super::{actor_dims, critic_dims, grad_norm, Losses, Maddpg};
 use crate::adam::Adam;
 use crate::error::Result;
 use crate::fastmlp::{backward, forward, store_grads, Grads, Layers, Scratch, View};
 use crate::nets::{clip_grad_norm, soft_update};
-use crate::obs::OBS_DIM;
 use crate::replay::{Batch, ACT_DIM};
 use crate::rng::Rng;
 
-/// Chaser i's observation columns of a batch of joint observations.
-fn obs_of(data: &[f32], i: usize) -> View<'_> {
+/// Chaser i's observation columns of a batch of joint observations of `n` chasers with `od`
+/// floats each.
+fn obs_of(data: &[f32], i: usize, n: usize, od: usize) -> View<'_> {
     View {
         data,
-        offset: i * OBS_DIM,
-        stride: N * OBS_DIM,
+        offset: i * od,
+        stride: n * od,
     }
 }
 
@@ -75,17 +75,21 @@ impl Maddpg {
     /// `rng`, delayed actor and target steps) where they are on.
     pub fn update_fast(&mut self, b: &Batch, rng: &mut Rng) -> Result<Losses> {
         self.actors_changed();
+        let (n, od) = (self.n, self.od);
         let bs = b.size;
-        let (jo, ja) = (N * OBS_DIM, N * ACT_DIM);
+        let (jo, ja) = (n * od, n * ACT_DIM);
         let ci = jo + ja; // a critic's input: every observation, then every action
-        let (ad, cd) = (actor_dims(self.cfg.hidden), critic_dims(self.cfg.hidden));
+        let (ad, cd) = (
+            actor_dims(self.team, self.cfg.hidden),
+            critic_dims(self.team, self.cfg.hidden),
+        );
         let gamma = self.cfg.gamma as f32;
         // Buffers from the last round; a round that fails part-way just starts a new set.
         let mut s = std::mem::take(&mut self.scratch);
 
         // 1. Critic, eq. 8, with the target actors' actions computed once for all critics.
-        let t_actor = Layers::read(&self.target_actor_vm, "actor", N, &ad)?;
-        let t_critic = Layers::read(&self.target_critic_vm, "critic", N, &cd)?;
+        let t_actor = Layers::read(&self.target_actor_vm, "actor", n, &ad)?;
+        let t_critic = Layers::read(&self.target_critic_vm, "critic", n, &cd)?;
         let mut next_in = s.take_any(bs * ci); // written whole below
         let mut cur_in = s.take_any(bs * ci);
         for r in 0..bs {
@@ -94,8 +98,8 @@ impl Maddpg {
             cur_in[r * ci + jo..(r + 1) * ci].copy_from_slice(&b.act[r * ja..(r + 1) * ja]);
         }
         let (sigma, clip) = (self.cfg.target_noise, self.cfg.target_noise_clip);
-        for i in 0..N {
-            let t = forward(&t_actor, i, obs_of(&b.next_obs, i), bs, &mut s);
+        for i in 0..n {
+            let t = forward(&t_actor, i, obs_of(&b.next_obs, i, n, od), bs, &mut s);
             for (r, a) in t.output().chunks_exact(ACT_DIM).enumerate() {
                 for (k, v) in a.iter().enumerate() {
                     let mut a = v.tanh();
@@ -109,18 +113,18 @@ impl Maddpg {
             }
             s.recycle(t);
         }
-        let critic = Layers::read(&self.critic_vm, "critic", N, &cd)?;
+        let critic = Layers::read(&self.critic_vm, "critic", n, &cd)?;
         let twin = match (&self.critic2_vm, &self.target_critic2_vm) {
             (Some(c2), Some(t2)) => Some((
-                Layers::read(c2, "critic2", N, &cd)?,
-                Layers::read(t2, "critic2", N, &cd)?,
+                Layers::read(c2, "critic2", n, &cd)?,
+                Layers::read(t2, "critic2", n, &cd)?,
             )),
             _ => None,
         };
         let (mut critic_loss, mut q_sum) = (0f64, 0f64);
-        let mut grads = Vec::with_capacity(N);
-        let mut grads2 = Vec::with_capacity(N);
-        for i in 0..N {
+        let mut grads = Vec::with_capacity(n);
+        let mut grads2 = Vec::with_capacity(n);
+        for i in 0..n {
             let q_next = forward(&t_critic, i, rows(&next_in, ci), bs, &mut s);
             // Clipped double Q: with twin critics the bootstrap takes min(Q'_1, Q'_2).
             let q2_next = twin
@@ -133,7 +137,7 @@ impl Maddpg {
                     qn = qn.min(q2.output()[r]);
                 }
                 // y = R + gamma (1 - terminated) Q'; truncation is not masked.
-                *y = b.rew[r * N + i] + qn * (1.0 - b.terminated[r]) * gamma;
+                *y = b.rew[r * n + i] + qn * (1.0 - b.terminated[r]) * gamma;
             }
             s.recycle(q_next);
             if let Some(q2) = q2_next {
@@ -183,9 +187,9 @@ impl Maddpg {
             });
         }
         let critic_grad = apply(nets, &cd, self.cfg.grad_clip, &mut self.critic_opt, &mut s)?;
-        let n_b = (N * bs) as f64;
+        let n_b = (n * bs) as f64;
         let losses = |(actor, actor_grad): (f64, f64)| Losses {
-            critic: critic_loss / N as f64,
+            critic: critic_loss / n as f64,
             actor,
             q_mean: q_sum / n_b,
             reward_abs: b.mean_abs_reward(),
@@ -200,16 +204,16 @@ impl Maddpg {
         }
 
         // 2. Actor, eq. 7, through the updated critics: chaser i's action slots take mu_i(o_i).
-        let critic = Layers::read(&self.critic_vm, "critic", N, &cd)?;
-        let actor = Layers::read(&self.actor_vm, "actor", N, &ad)?;
+        let critic = Layers::read(&self.critic_vm, "critic", n, &cd)?;
+        let actor = Layers::read(&self.actor_vm, "actor", n, &ad)?;
         let reg = self.cfg.actor_reg as f32;
         let (mut q_mu_sum, mut pre_sq) = (0f64, 0f64);
         let mut joint = s.take_any(bs * ci);
         joint.copy_from_slice(&cur_in);
-        let mut grads = Vec::with_capacity(N);
+        let mut grads = Vec::with_capacity(n);
         let slot = |r: usize, i: usize, k: usize| r * ci + jo + i * ACT_DIM + k;
-        for i in 0..N {
-            let a = forward(&actor, i, obs_of(&b.obs, i), bs, &mut s);
+        for i in 0..n {
+            let a = forward(&actor, i, obs_of(&b.obs, i, n, od), bs, &mut s);
             let pre = a.output();
             for r in 0..bs {
                 for k in 0..ACT_DIM {
@@ -236,7 +240,15 @@ impl Maddpg {
                     joint[slot(r, i, k)] = cur_in[slot(r, i, k)];
                 }
             }
-            let (g, _) = backward(&actor, obs_of(&b.obs, i), &a, &d_pre, true, false, &mut s);
+            let (g, _) = backward(
+                &actor,
+                obs_of(&b.obs, i, n, od),
+                &a,
+                &d_pre,
+                true,
+                false,
+                &mut s,
+            );
             grads.push(g.expect("parameter gradients were asked for"));
             s.recycle(a);
             s.give(d_in);

@@ -43,6 +43,8 @@ function applyUrl() {
   const o = arrival.ok;
   if (o.algo) $('algorithm').value = o.algo;
   if (o.exp) $('experiment').value = o.exp;
+  if (o.chasers) $('chasers').value = o.chasers;
+  fitStart();
   if (o.preset) $('preset').value = o.preset;
   if (o.seed) $('seed').value = o.seed;
   if (o.speed) $('speed').value = o.speed;
@@ -50,7 +52,7 @@ function applyUrl() {
 function writeUrl() {
   const v = {
     algo: $('algorithm').value, exp: $('experiment').value, preset: $('preset').value,
-    seed: $('seed').value, speed: $('speed').value,
+    seed: $('seed').value, speed: $('speed').value, chasers: $('chasers').value,
   };
   for (const [key] of SLIDERS) {
     const el = $(`slider-${key}`);
@@ -60,10 +62,29 @@ function writeUrl() {
 }
 
 
+/**
+ * Table 3's fixed starts place the paper's 3 chasers (the Rust config refuses other teams on
+ * them): another team size moves the experiment to random starts, and says so.
+ */
+function fitStart() {
+  const n = Number($('chasers').value);
+  const fixed = $('experiment').value !== 'random';
+  $('experiment').querySelectorAll('option').forEach((opt) => (opt.disabled = n !== 3 && opt.value !== 'random'));
+  if (n !== 3 && fixed) {
+    $('experiment').value = 'random';
+    $('notice').textContent = `${n} chasers play on random starts: the fixed starts of the paper's Table 3 place 3.`;
+    $('notice').hidden = false;
+  }
+}
+
 /** The config fields this page sets over the preset. */
 function overrides(algorithm = $('algorithm').value) {
   const seed = Number($('seed').value);
-  const o = { train: { algorithm, seed }, task: { start: $('experiment').value } };
+  const o = {
+    train: { algorithm, seed },
+    task: { start: $('experiment').value },
+    world: { chasers: Number($('chasers').value) },
+  };
   for (const [key, path] of SLIDERS) {
     const el = $(`slider-${key}`);
     const v = el ? el.value : urlSliders[key];
@@ -124,7 +145,8 @@ function broadcast(msg) {
 function onWorker(i, m) {
   switch (m.type) {
     case MSG.READY:
-      if (!state.schema) init(m.schema);
+      // A new team size brings a new frame layout: the arena follows it.
+      if (!state.schema || JSON.stringify(state.schema.frame) !== JSON.stringify(m.schema.frame)) init(m.schema);
       if (i === viewIndex()) {
         state.config = m.config;
         noticeDropped();
@@ -361,6 +383,11 @@ function wire() {
   $('experiment').addEventListener('change', () => {
     if (restart()) showReference();
   });
+  $('chasers').addEventListener('change', () => {
+    const exp = $('experiment').value;
+    fitStart();
+    if (restart() && exp !== $('experiment').value) showReference();
+  });
   $('speed').addEventListener('change', () => {
     broadcast({ type: MSG.MODE, mode: $('speed').value });
     writeUrl();
@@ -427,8 +454,9 @@ function wire() {
     const v = state.view.cur;
     const len = state.schema.frame;
     if (!v) return;
-    const tx = v[len.header.length + 3 * len.entity_fields.length + len.entity_fields.indexOf('x')];
-    const ty = v[len.header.length + 3 * len.entity_fields.length + len.entity_fields.indexOf('y')];
+    const at = len.header.length + state.schema.world.target * len.entity_fields.length;
+    const tx = v[at + len.entity_fields.indexOf('x')];
+    const ty = v[at + len.entity_fields.indexOf('y')];
     state.workers[viewIndex()].postMessage({ type: MSG.STEER, dx: x - tx, dy: y - ty });
     e.preventDefault();
   };
@@ -445,6 +473,8 @@ let charts = null;
 function init(schema) {
   state.schema = schema;
   arena = new Arena($('arena'), schema.frame);
+  // Frames of the old layout are not drawn with the new one.
+  Object.assign(state.view, { frames: null, n: 0, cur: null, prev: null });
 }
 
 charts = new Charts(

@@ -26,7 +26,7 @@ export function setPath(obj, path, value) {
 }
 
 /** URL keys of the select controls: each allows the values of its <select> in the page. */
-const SELECTS = { algo: 'algorithm', exp: 'experiment', preset: 'preset', speed: 'speed' };
+const SELECTS = { algo: 'algorithm', exp: 'experiment', preset: 'preset', speed: 'speed', chasers: 'chasers' };
 
 const TEXT_MAX = 40; // a value longer than this is shortened in the notice
 

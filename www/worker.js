@@ -102,7 +102,8 @@ function build(preset, overrides) {
   pg = next;
   rate.steps = 0;
   rate.updates = 0;
-  post(MSG.READY, { schema: JSON.parse(schema()), config: JSON.parse(pg.config_json()) });
+  // This run's layouts: its frames hold `world.chasers` chasers (schema() is the paper's world).
+  post(MSG.READY, { schema: JSON.parse(pg.schema_json()), config: JSON.parse(pg.config_json()) });
   status();
   postGreedy();
 }

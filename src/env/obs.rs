@@ -78,36 +78,37 @@ pub fn observe(sc: &Scenario, out: &mut [f32]) {
     assert_eq!(out.len(), n * dim, "observation buffer size");
     let target = *w.target();
     let max_speed = w.cfg.chaser.max_speed;
-    // Offsets of the chasers' and the target's fields (see `obs_fields`).
-    let (oc, ot) = (5 + 2 * team.obstacles, 3 + 2 * team.obstacles + 2 * n);
-    for i in 0..n {
-        let me = w.movers[i];
-        let o = &mut out[i * dim..(i + 1) * dim];
-        let mut put = |k: usize, v: f64| o[k] = v as f32;
-        put(0, me.dir.x);
-        put(1, me.dir.y);
-        put(2, me.speed / max_speed);
-        put(3, me.pos.x);
-        put(4, me.pos.y);
-        for (j, ob) in w.obstacles.iter().enumerate() {
-            put(5 + 2 * j, ob.x - me.pos.x);
-            put(6 + 2 * j, ob.y - me.pos.y);
-        }
-        for (slot, j) in (0..n).filter(|&j| j != i).enumerate() {
-            put(oc + 2 * slot, w.movers[j].pos.x - me.pos.x);
-            put(oc + 1 + 2 * slot, w.movers[j].pos.y - me.pos.y);
-        }
-        let rel = target.pos - me.pos;
+    let rel_target = |me: glam::DVec2| {
+        let rel = target.pos - me;
         let seen = rel.length() <= sc.cfg.task.sense_range;
-        let (rel, vel) = if seen {
-            (rel, target.vel)
-        } else {
-            (glam::DVec2::ZERO, glam::DVec2::ZERO)
-        };
-        put(ot, rel.x);
-        put(ot + 1, rel.y);
-        put(ot + 2, vel.x);
-        put(ot + 3, vel.y);
-        put(ot + 4, if seen { 1.0 } else { 0.0 });
+        match seen {
+            true => [rel.x, rel.y, target.vel.x, target.vel.y, 1.0],
+            false => [0.0; 5],
+        }
+    };
+    // Field by field, in `obs_fields` order, each written through its own sub-slice.
+    for (i, o) in out.chunks_exact_mut(dim).enumerate() {
+        let me = w.movers[i];
+        let (own, rest) = o.split_at_mut(5);
+        let (obstacles, rest) = rest.split_at_mut(2 * team.obstacles);
+        let (chasers, tail) = rest.split_at_mut(2 * (n - 1));
+        let f = |v: f64| v as f32;
+        own.copy_from_slice(&[
+            f(me.dir.x),
+            f(me.dir.y),
+            f(me.speed / max_speed),
+            f(me.pos.x),
+            f(me.pos.y),
+        ]);
+        for (xy, ob) in obstacles.chunks_exact_mut(2).zip(&w.obstacles) {
+            xy.copy_from_slice(&[f(ob.x - me.pos.x), f(ob.y - me.pos.y)]);
+        }
+        let others = w.chasers().iter().enumerate().filter(|&(j, _)| j != i);
+        for (xy, (_, c)) in chasers.chunks_exact_mut(2).zip(others) {
+            xy.copy_from_slice(&[f(c.pos.x - me.pos.x), f(c.pos.y - me.pos.y)]);
+        }
+        for (t, v) in tail.iter_mut().zip(rel_target(me.pos)) {
+            *t = f(v);
+        }
     }
 }

@@ -28,7 +28,7 @@ use glam::DVec2;
 use crate::config::{Config, Criterion, Dynamics, Start, TargetBehaviour};
 use crate::emotion::EpisodeCounts;
 use crate::rng::Rng;
-use crate::world::{wrap_angle, World, MAX_CHASERS, MAX_MOVERS, MAX_OBSTACLES};
+use crate::world::{wrap_angle, World, MAX_CHASERS, MAX_MOVERS};
 
 /// Where every body starts: the chasers, the target and the obstacles.
 #[derive(Clone, Debug, PartialEq)]
@@ -445,50 +445,49 @@ impl Scenario {
         let clear = self.cfg.task.evade.clearance;
         let reach = w.cfg.obstacle_radius + r;
         let lim = w.cfg.arena_half - r;
-        // |p + L u - c|^2 = |p - c|^2 + 2 L u.(p - c) + L^2: the offsets are computed once and
-        // each heading costs a dot product per body.
-        let mut chasers = [DVec2::ZERO; MAX_CHASERS];
-        for (d, c) in chasers.iter_mut().zip(w.chasers()) {
-            *d = p - c.pos;
-        }
-        let chasers = &chasers[..w.target_index()];
-        let mut obstacles = [DVec2::ZERO; MAX_OBSTACLES];
-        for (d, o) in obstacles.iter_mut().zip(&w.obstacles) {
-            *d = p - *o;
-        }
-        let obstacles = &obstacles[..w.obstacles.len()];
+        // |p + L u - c|^2 = |p - c|^2 + 2 L u.(p - c) + L^2: each body's offset is computed
+        // once and each heading costs a dot product per body. Bodies are the outer loop and the
+        // 16 headings the inner one, so that the inner loop has a fixed length whatever the
+        // world's counts (min and max do not depend on the order: the result is the same).
+        const H: usize = EVADE_HEADINGS;
+        let u = &self.headings;
         let sq = |d: DVec2, u: DVec2| d.length_squared() + 2.0 * look * u.dot(d) + look * look;
+        // Overlap with a wall or an obstacle, at a steep cost per unit.
+        let mut blocked: [f64; H] = std::array::from_fn(|k| {
+            let q = p + u[k] * look;
+            (q.x.abs() - lim).max(q.y.abs() - lim).max(0.0)
+        });
+        for o in &w.obstacles {
+            let d = p - *o;
+            for k in 0..H {
+                let d2 = sq(d, u[k]);
+                if d2 < reach * reach {
+                    blocked[k] = blocked[k].max(reach - d2.max(0.0).sqrt());
+                }
+            }
+        }
+        // Room from the nearest chaser; and whether the heading passes every chaser at `clear`
+        // or more: one that leads away from chaser c (u.d >= 0, d = p - c) never nears it.
+        let mut room2 = [f64::INFINITY; H];
+        let mut passes = [true; H];
+        for c in w.chasers() {
+            let d = p - c.pos;
+            for k in 0..H {
+                room2[k] = room2[k].min(sq(d, u[k]));
+                let along = (-u[k].dot(d)).min(look);
+                passes[k] &= along <= 0.0 || (d + u[k] * along).length_squared() >= clear * clear;
+            }
+        }
         let mut best = (f64::NEG_INFINITY, want);
         let mut best_free = (f64::NEG_INFINITY, None);
-        for &u in &self.headings {
-            let q = p + u * look;
-            // Overlap with a wall or an obstacle, at a steep cost per unit.
-            let mut blocked = (q.x.abs() - lim).max(q.y.abs() - lim).max(0.0);
-            for d in obstacles {
-                let d2 = sq(*d, u);
-                if d2 < reach * reach {
-                    blocked = blocked.max(reach - d2.max(0.0).sqrt());
-                }
-            }
-            // Room from the nearest chaser, and a little agreement with the wanted direction.
-            let room2 = chasers
-                .iter()
-                .map(|d| sq(*d, u))
-                .fold(f64::INFINITY, f64::min);
-            let score = room2.max(0.0).sqrt() + 0.3 * u.dot(want) - 20.0 * blocked;
+        for k in 0..H {
+            // A little agreement with the wanted direction breaks ties.
+            let score = room2[k].max(0.0).sqrt() + 0.3 * u[k].dot(want) - 20.0 * blocked[k];
             if score > best.0 {
-                best = (score, u);
+                best = (score, u[k]);
             }
-            if clear > 0.0 && blocked == 0.0 && score > best_free.0 {
-                // A heading that leads away from chaser c (u.d >= 0, d = p - c) never nears
-                // it; one that leads towards it must pass it at `clear` or more.
-                let passes = chasers.iter().all(|d| {
-                    let along = (-u.dot(*d)).min(look);
-                    along <= 0.0 || (*d + u * along).length_squared() >= clear * clear
-                });
-                if passes {
-                    best_free = (score, Some(u));
-                }
+            if clear > 0.0 && blocked[k] == 0.0 && score > best_free.0 && passes[k] {
+                best_free = (score, Some(u[k]));
             }
         }
         match (clear > 0.0, best_free.1) {
@@ -535,6 +534,7 @@ impl Scenario {
 
     /// The action that moves mover `i` (a chaser, or the target) along `dir` at `frac` of its
     /// top speed: the scripted teams steer chasers with it.
+    #[inline]
     pub fn steer_mover(&self, i: usize, dir: DVec2, frac: f64) -> [f64; 2] {
         let w = &self.world;
         let spec = *w.spec(i);

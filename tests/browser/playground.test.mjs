@@ -147,3 +147,28 @@ test('compare mode trains all three algorithms side by side', async () => {
   await page.getByTestId('pause').click();
   assert.deepEqual(problems, []);
 });
+
+test('a team of 5 chasers trains on random starts, drawn from its own frame layout', async () => {
+  await page.getByTestId('compare').click(); // back to one run
+  await page.getByTestId('experiment').selectOption('fixed1');
+  await page.getByTestId('chasers').selectOption('5');
+  // Table 3's fixed starts place 3 chasers: the page moves to random starts and says why.
+  assert.equal(await page.getByTestId('experiment').inputValue(), 'random');
+  assert.match(await page.getByTestId('notice').textContent(), /5 chasers play on random starts/);
+  await until('the 5-chaser run', () => page.evaluate(() => window.__playground.schema.world.chasers === 5
+    && window.__playground.config.world.chasers === 5), 20000);
+  const kinds = await page.evaluate(() => window.__playground.schema.frame.entity_kinds);
+  assert.deepEqual(kinds, ['chaser', 'chaser', 'chaser', 'chaser', 'chaser', 'target', 'obstacle', 'obstacle']);
+  assert.match(page.url(), /chasers=5/);
+  const canvas = () => page.evaluate(() => document.querySelector('[data-testid=arena]').toDataURL());
+  const c0 = await canvas();
+  await page.getByTestId('train').click();
+  await until('5 episodes', async () => (await count()) >= 5);
+  await until('a greedy replay of the right length', () => page.evaluate(() => {
+    const s = window.__playground;
+    return s.view.frames && s.view.frames.length % s.schema.frame.len === 0 && s.view.n >= 2;
+  }));
+  assert.notEqual(await canvas(), c0);
+  await page.getByTestId('pause').click();
+  assert.deepEqual(problems, []);
+});

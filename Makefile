@@ -14,7 +14,7 @@ MPE2_VERSION := 1.1.1
 VENV := target/mpe2-venv
 PY := $(VENV)/bin/python
 
-.PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm \
+.PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm bench-scaling \
         test-browser tools-chromium tools-cluster test-cluster \
         mpe2-fixtures bench-env bench-update learn-browser bench-browser bench-first-chart reference results bench \
         ablations ablations-table
@@ -191,6 +191,12 @@ bench: tools-rust
 bench-update:
 	cargo build --release --quiet --bin maddpg-e
 	@for b in 1024 256; do RAYON_NUM_THREADS=1 target/release/maddpg-e bench --only update --batch $$b --rounds 200; done
+
+# How a round and a step grow with the team: 2 to 8 chasers, one JSON line each.
+bench-scaling:
+	cargo build --release --quiet --bin maddpg-e
+	@mkdir -p target/bench
+	RAYON_NUM_THREADS=1 target/release/maddpg-e bench --only scaling --scale $(BENCH_SCALE) | tee target/bench/scaling.jsonl
 
 bench-browser: tools-chromium dist
 	node tests/browser/bench.mjs

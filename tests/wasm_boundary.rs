@@ -1,9 +1,11 @@
 //! The wasm-bindgen boundary, as JavaScript sees it (runs under `wasm-pack test --node` only).
 #![cfg(target_arch = "wasm32")]
 
-use maddpg_e::frame::FRAME_LEN;
 use maddpg_e::wasm::schema;
 use wasm_bindgen_test::wasm_bindgen_test;
+
+/// Floats per frame in the paper's world: 5 header fields, then 6 entities of 5 fields.
+const FRAME_LEN: usize = 5 + 6 * 5;
 
 #[wasm_bindgen_test]
 fn playground_trains_in_chunks_and_exports_rows_of_the_schema_width() {
@@ -81,4 +83,30 @@ fn the_benchmark_runs_in_wasm_with_every_key() {
         assert!(v.get(k).is_some(), "{k} missing");
     }
     assert!(v["update_rounds_per_s"]["256"].as_f64().unwrap() > 0.0);
+}
+
+#[wasm_bindgen_test]
+fn a_playground_of_five_chasers_exports_its_own_layout() {
+    use maddpg_e::wasm::Playground;
+    let five = r#"{"world": {"chasers": 5}, "task": {"start": "random"},
+        "train": {"episodes": 2, "batch_size": 16, "learning_starts": 40}}"#;
+    let mut pg = Playground::new("browser", five).unwrap();
+    let s: serde_json::Value = serde_json::from_str(&pg.schema_json()).unwrap();
+    let len = 5 + 8 * 5; // 5 chasers, the target, 2 obstacles
+    assert_eq!(s["frame"]["len"].as_u64().unwrap() as usize, len);
+    assert_eq!(s["world"]["target"], 5);
+    assert_eq!(s["obs"]["dim"], 22);
+    while !pg.finished() {
+        pg.run(50).unwrap();
+    }
+    assert_eq!(pg.frame().len(), len);
+    assert_eq!(pg.greedy_episode(1).unwrap().len() % len, 0);
+    pg.play_start(1);
+    assert_eq!(pg.play_step(0.0, 1.0).unwrap().len(), len);
+    // A model of this world does not load into the paper's, and says why.
+    let bytes = pg.save_model().unwrap();
+    let mut paper = Playground::new("browser", "{}").unwrap();
+    assert!(paper.load_model(&bytes).is_err());
+    // Table 3's fixed starts place 3 chasers.
+    assert!(Playground::new("browser", r#"{"world": {"chasers": 5}}"#).is_err());
 }

@@ -45,6 +45,8 @@ pub struct Icm {
     fast: bool,
     /// The encoder's and the forward model's parameters for the fast bonus; `None` after a change.
     cache: std::cell::RefCell<Option<[Layers; 2]>>,
+    /// The fast bonus's buffers, kept between calls (it runs at every environment step).
+    scratch: std::cell::RefCell<crate::fastmlp::Scratch>,
 }
 
 impl Icm {
@@ -78,6 +80,7 @@ impl Icm {
             dims,
             fast,
             cache: Default::default(),
+            scratch: Default::default(),
         })
     }
 

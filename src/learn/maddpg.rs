@@ -110,6 +110,9 @@ pub struct Maddpg {
     actor_cache: std::cell::RefCell<Option<Layers>>,
     /// The fast engine's buffers, kept between update rounds.
     scratch: Scratch,
+    /// [`Maddpg::act`]'s buffers, kept between calls (it runs at every environment step; fresh
+    /// buffers are an allocation per layer and chaser).
+    act_scratch: std::cell::RefCell<Scratch>,
 }
 
 /// Widths of an actor for `team`'s chasers.
@@ -186,6 +189,7 @@ impl Maddpg {
             other_slots,
             actor_cache: Default::default(),
             scratch: Scratch::default(),
+            act_scratch: Default::default(),
         })
     }
 
@@ -208,7 +212,7 @@ impl Maddpg {
         }
         let layers = cache.as_ref().expect("filled above");
         let mut out = Vec::with_capacity(n * ACT_DIM);
-        let mut s = Scratch::default(); // one set of buffers for the three chasers
+        let mut s = self.act_scratch.borrow_mut(); // one set of buffers for all chasers
         for i in 0..n {
             let x = View {
                 data: obs,

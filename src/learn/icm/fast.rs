@@ -55,7 +55,7 @@ impl Icm {
             *cache = Some([self.layers(0)?, self.layers(2)?]);
         }
         let [encoder, model] = cache.as_ref().expect("filled above");
-        let mut s = Scratch::default();
+        let mut s = self.scratch.borrow_mut();
         let mut out = Vec::with_capacity(nc);
         let mut joint = vec![0f32; f + ACT_DIM];
         for i in 0..nc {

@@ -130,6 +130,34 @@ pub fn time_updates(
     Ok(clock() - t0)
 }
 
+/// On fresh learners for `cfg`'s world and random transitions: update rounds/s at each of
+/// [`BATCHES`] (`rounds` rounds at batch 1024, proportionally more at smaller batches) and the
+/// actors' latency in us over `calls` calls; returns both and the transitions.
+fn time_learners(
+    cfg: &Config,
+    rounds: f64,
+    calls: f64,
+    rng: &mut Rng,
+    clock: &dyn Fn() -> f64,
+) -> Result<(serde_json::Map<String, Value>, f64, Replay)> {
+    let team = cfg.world.team();
+    let mut agents = Maddpg::new(&cfg.train, team, rng)?;
+    let rb = random_replay(rng, 10_000, team);
+    let mut rates = serde_json::Map::new();
+    for batch in BATCHES {
+        let k = at_least(rounds * 1024.0 / batch as f64, 2);
+        let secs = time_updates(&mut agents, &rb, batch, k, rng, clock)?;
+        rates.insert(batch.to_string(), json!(k as f64 / secs.max(1e-9)));
+    }
+    let o = rb.sample(1, rng).obs;
+    let calls = at_least(calls, 10);
+    let t0 = clock();
+    for _ in 0..calls {
+        agents.act(&o)?;
+    }
+    Ok((rates, (clock() - t0) * 1e6 / calls as f64, rb))
+}
+
 /// How the training cost grows with the team: for each count of chasers (2 obstacles, random
 /// starts) the environment's steps/s, the update rounds/s at each of [`BATCHES`] and the
 /// actors' latency, one JSON object per count (`chasers`, `obs_dim`, `env_steps_per_s`,
@@ -146,26 +174,14 @@ pub fn scaling(clock: &dyn Fn() -> f64, scale: f64, chasers: &[usize]) -> Result
         let mut sc = Scenario::new(&cfg);
         let steps = at_least(1_000_000.0 * scale, 1000);
         let (secs, _) = time_env(&mut sc, steps, &mut rng, clock);
-        let mut agents = Maddpg::new(&cfg.train, team, &mut rng)?;
-        let rb = random_replay(&mut rng, 10_000, team);
-        let mut rounds = serde_json::Map::new();
-        for batch in BATCHES {
-            let k = at_least(50.0 * scale * 1024.0 / batch as f64, 2);
-            let s = time_updates(&mut agents, &rb, batch, k, &mut rng, clock)?;
-            rounds.insert(batch.to_string(), json!(k as f64 / s.max(1e-9)));
-        }
-        let o = rb.sample(1, &mut rng).obs;
-        let calls = at_least(10_000.0 * scale, 10);
-        let t0 = clock();
-        for _ in 0..calls {
-            agents.act(&o)?;
-        }
+        let (rounds, act_us, _) =
+            time_learners(&cfg, 50.0 * scale, 10_000.0 * scale, &mut rng, clock)?;
         out.push(json!({
             "chasers": n,
             "obs_dim": crate::obs::obs_dim(team),
             "env_steps_per_s": steps as f64 / secs.max(1e-9),
             "update_rounds_per_s": rounds,
-            "act_us": (clock() - t0) * 1e6 / calls as f64,
+            "act_us": act_us,
         }));
     }
     Ok(out)
@@ -186,21 +202,9 @@ pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
 
     // Update rounds on random transitions, and the actors' latency.
     let team = cfg.world.team();
-    let mut agents = Maddpg::new(&cfg.train, team, &mut rng)?;
-    let rb = random_replay(&mut rng, 10_000, team);
-    let mut rounds = serde_json::Map::new();
-    for batch in BATCHES {
-        let k = at_least(100.0 * scale * 1024.0 / batch as f64, 2);
-        let secs = time_updates(&mut agents, &rb, batch, k, &mut rng, clock)?;
-        rounds.insert(batch.to_string(), json!(k as f64 / secs.max(1e-9)));
-    }
-    let o = rb.sample(1, &mut rng).obs;
+    let (rounds, act_us, rb) =
+        time_learners(&cfg, 100.0 * scale, 20_000.0 * scale, &mut rng, clock)?;
     let calls = at_least(20_000.0 * scale, 10);
-    let t0 = clock();
-    for _ in 0..calls {
-        agents.act(&o)?;
-    }
-    let act_us = (clock() - t0) * 1e6 / calls as f64;
 
     // The curiosity bonus of one step, computed at every environment step of MADDPG-ICM.
     let mut icm = Icm::new(&cfg.train.icm, team, true, &mut rng)?;

@@ -170,5 +170,7 @@ test('a team of 5 chasers trains on random starts, drawn from its own frame layo
   }));
   assert.notEqual(await canvas(), c0);
   await page.getByTestId('pause').click();
+  // SCREENSHOTS=folder: the README's picture of the page with 5 chasers.
+  if (process.env.SCREENSHOTS) await page.getByTestId('arena').screenshot({ path: `${process.env.SCREENSHOTS}/five-chasers.png` });
   assert.deepEqual(problems, []);
 });

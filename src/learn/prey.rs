@@ -43,18 +43,15 @@ use crate::error::{Error, Result};
 use crate::nets::{
     clip_grad_norm, copy_vars, init_mlp, mlp_in, soft_update, sorted_vars, BatchedMlp,
 };
-use crate::replay::ACT_DIM;
+use crate::replay::{Replay, Transition, ACT_DIM};
 use crate::rng::Rng;
 use crate::scenario::Scenario;
-use crate::world::{Team, MAX_CHASERS, MAX_OBSTACLES};
+use crate::world::Team;
 
 /// Length of the prey's observation: `5 + 2 m + 2 n` (15 in the paper's world).
 pub fn prey_obs_dim(team: Team) -> usize {
     5 + 2 * team.obstacles + 2 * team.chasers
 }
-
-/// The longest record: obs, action, reward, next obs, terminated in the largest world.
-const MAX_REC: usize = 2 * (5 + 2 * MAX_OBSTACLES + 2 * MAX_CHASERS) + ACT_DIM + 2;
 
 /// Writes the prey's observation (the table above) into `out` ([`prey_obs_dim`] floats).
 pub fn observe_prey(sc: &Scenario, out: &mut [f32]) {
@@ -112,9 +109,8 @@ fn vars(vm: &VarMap) -> Vec<Var> {
 /// The prey's networks, optimizers and replay buffer.
 pub struct Prey {
     cfg: TrainConfig,
-    /// Floats of its observation and of one replay record.
+    /// Floats of its observation.
     od: usize,
-    rec: usize,
     actor_vm: VarMap,
     critic_vm: VarMap,
     target_actor_vm: VarMap,
@@ -125,10 +121,8 @@ pub struct Prey {
     target_critic: BatchedMlp,
     pub actor_opt: Adam,
     pub critic_opt: Adam,
-    /// Records of `rec` floats; a ring of `cfg.replay_capacity` once full.
-    replay: Vec<f32>,
-    /// The record written next.
-    replay_next: usize,
+    /// Its own transitions: one agent's layout of the chasers' [`Replay`] ring.
+    replay: Replay,
 }
 
 impl Prey {
@@ -145,7 +139,7 @@ impl Prey {
         Ok(Prey {
             cfg: *cfg,
             od,
-            rec: 2 * od + ACT_DIM + 2,
+            replay: Replay::with_layout(cfg.replay_capacity, 1, od),
             actor: mlp(&actor_vm, "prey_actor", &ad)?,
             critic: mlp(&critic_vm, "prey_critic", &cd)?,
             target_actor: mlp(&target_actor_vm, "prey_actor", &ad)?,
@@ -156,8 +150,6 @@ impl Prey {
             critic_vm,
             target_actor_vm,
             target_critic_vm,
-            replay: Vec::new(),
-            replay_next: 0,
         })
     }
 
@@ -170,7 +162,7 @@ impl Prey {
 
     /// Transitions stored.
     pub fn len(&self) -> usize {
-        self.replay.len() / self.rec
+        self.replay.len()
     }
 
     /// Whether no transition is stored.
@@ -180,22 +172,13 @@ impl Prey {
 
     /// Stores one transition.
     pub fn push(&mut self, obs: &[f32], act: [f32; 2], rew: f64, next: &[f32], terminated: bool) {
-        // One record on the stack: this runs at every environment step.
-        let (d, len) = (self.od, self.rec);
-        let mut buf = [0f32; MAX_REC];
-        let rec = &mut buf[..len];
-        rec[..d].copy_from_slice(obs);
-        rec[d..d + ACT_DIM].copy_from_slice(&act);
-        rec[d + ACT_DIM] = rew as f32;
-        rec[d + ACT_DIM + 1..len - 1].copy_from_slice(next);
-        rec[len - 1] = terminated as u8 as f32;
-        if self.len() < self.cfg.replay_capacity {
-            self.replay.extend_from_slice(rec);
-        } else {
-            let at = self.replay_next * len;
-            self.replay[at..at + len].copy_from_slice(rec);
-        }
-        self.replay_next = (self.replay_next + 1) % self.cfg.replay_capacity;
+        self.replay.push(&Transition {
+            obs,
+            act: &act,
+            rew: &[rew as f32],
+            next_obs: next,
+            terminated,
+        });
     }
 
     /// One DDPG round on a batch drawn uniformly with replacement: the critic on
@@ -205,26 +188,12 @@ impl Prey {
         if self.is_empty() {
             return Err(Error::Input("the prey's replay buffer is empty".into()));
         }
-        let (bs, d, len) = (self.cfg.batch_size, self.od, self.rec);
-        let mut cols = [Vec::new(), Vec::new(), Vec::new(), Vec::new(), Vec::new()];
-        for _ in 0..bs {
-            let at = rng.below(self.len()) * len;
-            let r = &self.replay[at..at + len];
-            let parts = [
-                &r[..d],
-                &r[d..d + ACT_DIM],
-                &r[d + ACT_DIM..d + ACT_DIM + 1],
-                &r[d + ACT_DIM + 1..2 * d + ACT_DIM + 1],
-                &r[len - 1..],
-            ];
-            for (c, p) in cols.iter_mut().zip(parts) {
-                c.extend_from_slice(p);
-            }
-        }
+        let (bs, d) = (self.cfg.batch_size, self.od);
+        let b = self.replay.sample(bs, rng);
         let dev = &Device::Cpu;
         let t = |v: &[f32], w: usize| Tensor::from_slice(v, (1, bs, w), dev);
-        let (obs, act, rew) = (t(&cols[0], d)?, t(&cols[1], ACT_DIM)?, t(&cols[2], 1)?);
-        let (next, not_done) = (t(&cols[3], d)?, t(&cols[4], 1)?.affine(-1.0, 1.0)?);
+        let (obs, act, rew) = (t(&b.obs, d)?, t(&b.act, ACT_DIM)?, t(&b.rew, 1)?);
+        let (next, not_done) = (t(&b.next_obs, d)?, t(&b.terminated, 1)?.affine(-1.0, 1.0)?);
 
         let next_act = self.target_actor.forward(&next)?.tanh()?;
         let q_next = self
@@ -273,30 +242,21 @@ impl Prey {
 
     /// The replay buffer's records, flat, and the record written next (for snapshots).
     pub fn replay_raw(&self) -> (&[f32], usize) {
-        (&self.replay, self.replay_next)
+        self.replay.raw()
     }
 
     /// The length of one replay record.
     pub fn record_len(&self) -> usize {
-        self.rec
+        self.replay.record_len()
     }
 
     /// Restores the replay buffer from [`Prey::replay_raw`]'s parts.
     pub fn restore_replay(&mut self, data: Vec<f32>, next: usize) -> Result<()> {
-        let rec = self.rec;
-        let len = data.len() / rec;
-        if data.len() % rec != 0
-            || len > self.cfg.replay_capacity
-            || next >= self.cfg.replay_capacity.max(1)
-        {
-            return Err(Error::Checkpoint(format!(
-                "the prey's replay ({} floats, next {next}) does not fit records of {rec} and a capacity of {}",
-                data.len(),
-                self.cfg.replay_capacity
-            )));
-        }
-        self.replay = data;
-        self.replay_next = next;
+        let empty = Replay::with_layout(self.cfg.replay_capacity, 1, self.od);
+        self.replay = Replay::from_raw(empty, data, next).map_err(|e| match e {
+            Error::Checkpoint(m) => Error::Checkpoint(format!("the prey's {m}")),
+            other => other,
+        })?;
         Ok(())
     }
 }

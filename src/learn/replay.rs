@@ -74,8 +74,13 @@ pub struct Replay {
 impl Replay {
     /// An empty buffer for `capacity` joint transitions of `team`'s chasers.
     pub fn new(capacity: usize, team: Team) -> Replay {
-        let n = team.chasers;
-        let (obs_all, act_all) = (n * obs_dim(team), n * ACT_DIM);
+        Replay::with_layout(capacity, team.chasers, obs_dim(team))
+    }
+
+    /// An empty buffer for `capacity` joint transitions of `n` agents whose observations have
+    /// `obs` floats each (the learned target's own buffer is one agent's).
+    pub fn with_layout(capacity: usize, n: usize, obs: usize) -> Replay {
+        let (obs_all, act_all) = (n * obs, n * ACT_DIM);
         Replay {
             data: Vec::new(),
             capacity,
@@ -109,11 +114,10 @@ impl Replay {
         self.rec
     }
 
-    /// A buffer of `capacity` holding `data` (whole records, see [`Replay::raw`]) with `next`
-    /// the slot written next; refuses sizes that do not fit.
-    pub fn from_raw(capacity: usize, team: Team, data: Vec<f32>, next: usize) -> Result<Replay> {
-        let empty = Replay::new(capacity, team);
-        let rec = empty.rec;
+    /// A buffer shaped as `empty` holding `data` (whole records, see [`Replay::raw`]) with
+    /// `next` the slot written next; refuses sizes that do not fit.
+    pub fn from_raw(empty: Replay, data: Vec<f32>, next: usize) -> Result<Replay> {
+        let (rec, capacity) = (empty.rec, empty.capacity);
         let len = data.len() / rec;
         if data.len() % rec != 0
             || len > capacity

@@ -605,8 +605,7 @@ impl Trainer {
             prey.restore_replay(data, st.prey_replay_next)?;
         }
         tr.replay = Replay::from_raw(
-            tr.cfg.train.replay_capacity,
-            tr.cfg.world.team(),
+            Replay::new(tr.cfg.train.replay_capacity, tr.cfg.world.team()),
             snap.replay,
             st.replay_next,
         )?;

@@ -216,13 +216,18 @@ pub fn forward(l: &Layers, chaser: usize, x: View, rows: usize, s: &mut Scratch)
             s.take_any(rows * dout) // written whole by the matmul
         };
         if rows == 1 {
-            // One row (acting): a plain loop beats the kernel's set-up for a vector.
+            // One row (acting): a plain loop beats the kernel's set-up for a vector. An input
+            // at 0 (a ReLU's: about half of a hidden layer's) adds nothing and is skipped: z
+            // starts at +0 and never becomes -0, so z + 0 w = z to the bit.
             let a = match k {
                 0 => &x.data[x.offset..x.offset + din],
                 _ => &outs[k - 1][..],
             };
             let w = l.weight(k, chaser);
             for (xi, wrow) in a.iter().zip(w.chunks_exact(dout)) {
+                if *xi == 0.0 {
+                    continue;
+                }
                 for (zj, wij) in z.iter_mut().zip(wrow) {
                     *zj += xi * wij;
                 }

@@ -9,6 +9,7 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 use glam::DVec2;
 use maddpg_e::config::{Config, TargetBehaviour};
 use maddpg_e::evaluate::{evaluate, evaluate_against};
+use maddpg_e::maddpg::action_pairs;
 use maddpg_e::prey::{observe_prey, prey_reward};
 
 /// The prey's observation in the paper's world.
@@ -126,13 +127,7 @@ fn prey_learns_acts_and_resumes() {
     }
     // The greedy evaluation plays the trained target's actor, without noise: the same frames
     // as an evaluation driven by hand from that actor, others than a target left without one.
-    let chasers = |_: &Scenario, obs: &[f32]| {
-        let act = a.agents.act(obs)?;
-        Ok(act
-            .chunks_exact(2)
-            .map(|a| [a[0] as f64, a[1] as f64])
-            .collect())
-    };
+    let chasers = |_: &Scenario, obs: &[f32]| Ok(action_pairs(&a.agents.act(obs)?));
     let prey = a.prey.as_ref().unwrap();
     let by_hand = evaluate_against(&cfg, 1, 3, true, chasers, |sc| {
         let mut o = [0.0; PREY_OBS_DIM];

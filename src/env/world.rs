@@ -69,10 +69,6 @@ impl Team {
     pub fn entities(&self) -> usize {
         self.movers() + self.obstacles
     }
-    /// Length of one chaser's observation (see [`crate::obs`]): 18 for the paper's world.
-    pub fn obs_dim(&self) -> usize {
-        crate::obs::obs_dim(*self)
-    }
 }
 
 /// The state of one moving disc. In `paper` dynamics `heading` and `speed` are the state and

@@ -30,9 +30,8 @@ mod fast;
 /// The curiosity modules of all chasers.
 pub struct Icm {
     cfg: IcmConfig,
-    /// Chasers (one module each), and floats of one chaser's observation.
-    n: usize,
-    od: usize,
+    /// How many chasers have a module (one each) and what they observe.
+    team: Team,
     pub vm: VarMap,
     encoder: BatchedMlp,
     inverse: BatchedMlp,
@@ -69,8 +68,7 @@ impl Icm {
         let vars: Vec<Var> = sorted_vars(&vm).into_iter().map(|(_, v)| v).collect();
         Ok(Icm {
             cfg: *cfg,
-            n: nc,
-            od,
+            team,
             encoder: net(0)?,
             inverse: net(1)?,
             forward: net(2)?,
@@ -118,7 +116,7 @@ impl Icm {
 
     /// [`Icm::bonus`] on candle.
     pub fn bonus_candle(&self, obs: &[f32], act: &[f32], next: &[f32]) -> Result<Vec<f32>> {
-        let (nc, od) = (self.n, self.od);
+        let (nc, od) = (self.team.chasers, obs_dim(self.team));
         let dev = &Device::Cpu;
         let o = Tensor::from_slice(obs, (nc, 1, od), dev)?;
         let a = Tensor::from_slice(act, (nc, 1, ACT_DIM), dev)?;
@@ -137,7 +135,7 @@ impl Icm {
 
     /// [`Icm::update`] on candle.
     pub fn update_candle(&mut self, b: &Batch, grad_clip: f64) -> Result<f64> {
-        let (nc, od) = (self.n, self.od);
+        let (nc, od) = (self.team.chasers, obs_dim(self.team));
         self.params_changed();
         let dev = &Device::Cpu;
         let bs = b.size;

@@ -77,10 +77,8 @@ fn grad_norm(grads: &candle_core::backprop::GradStore, vars: &[Var]) -> Result<f
 /// The learners of all chasers: actors, critics, their targets and optimizers.
 pub struct Maddpg {
     cfg: TrainConfig,
+    /// How many chasers learn (one actor and one critic each) and what they observe.
     team: Team,
-    /// Chasers, and floats of one chaser's observation.
-    n: usize,
-    od: usize,
     pub actor_vm: VarMap,
     pub critic_vm: VarMap,
     pub target_actor_vm: VarMap,
@@ -115,6 +113,14 @@ pub struct Maddpg {
     act_scratch: std::cell::RefCell<Scratch>,
 }
 
+/// The chasers' actions as the world takes them, one `[f64; 2]` per chaser, from the flat
+/// `f32` layout [`Maddpg::act`] returns (chaser after chaser).
+pub fn action_pairs(flat: &[f32]) -> Vec<[f64; 2]> {
+    flat.chunks_exact(ACT_DIM)
+        .map(|a| [a[0] as f64, a[1] as f64])
+        .collect()
+}
+
 /// Widths of an actor for `team`'s chasers.
 pub fn actor_dims(team: Team, hidden: usize) -> [usize; 4] {
     [obs_dim(team), hidden, hidden, ACT_DIM]
@@ -129,7 +135,7 @@ impl Maddpg {
     /// Fresh networks for `team`'s chasers (one actor and one critic each) drawn from `rng`;
     /// the targets start as copies.
     pub fn new(cfg: &TrainConfig, team: Team, rng: &mut Rng) -> Result<Maddpg> {
-        let (n, od) = (team.chasers, obs_dim(team));
+        let n = team.chasers;
         let mlp = |vm: &VarMap, prefix: &str, dims: &[usize]| mlp_in(vm, prefix, n, dims);
         let (ad, cd) = (actor_dims(team, cfg.hidden), critic_dims(team, cfg.hidden));
         let actor_vm = VarMap::new();
@@ -167,8 +173,6 @@ impl Maddpg {
         Ok(Maddpg {
             cfg: *cfg,
             team,
-            n,
-            od,
             actor: mlp(&actor_vm, "actor", &ad)?,
             critic: mlp(&critic_vm, "critic", &cd)?,
             target_actor: mlp(&target_actor_vm, "actor", &ad)?,
@@ -196,7 +200,7 @@ impl Maddpg {
     /// Every chaser's deterministic action `tanh(mu_i(o_i))` for one step (`obs`: `N * OBS`),
     /// on the engine `train.engine` names.
     pub fn act(&self, obs: &[f32]) -> Result<Vec<f32>> {
-        let (n, od) = (self.n, self.od);
+        let (n, od) = (self.team.chasers, obs_dim(self.team));
         if self.cfg.engine == Engine::Candle {
             let x = Tensor::from_slice(obs, (n, 1, od), &Device::Cpu)?;
             return Ok(self.actor.forward(&x)?.tanh()?.flatten_all()?.to_vec1()?);
@@ -254,7 +258,7 @@ impl Maddpg {
 
     /// One update round on candle: every critic, every actor, then the targets.
     pub fn update(&mut self, b: &Batch) -> Result<Losses> {
-        let (n, od) = (self.n, self.od);
+        let (n, od) = (self.team.chasers, obs_dim(self.team));
         self.actors_changed();
         let dev = &Device::Cpu;
         let bs = b.size;
@@ -324,7 +328,7 @@ impl Maddpg {
 
     /// The critic's values `Q_i(o, a)` for a batch, `[N][B]` (tests and diagnostics).
     pub fn q_values(&self, b: &Batch) -> Result<Vec<Vec<f32>>> {
-        let (n, od) = (self.n, self.od);
+        let (n, od) = (self.team.chasers, obs_dim(self.team));
         let dev = &Device::Cpu;
         let obs = Tensor::from_slice(&b.obs, (b.size, n * od), dev)?;
         let act = Tensor::from_slice(&b.act, (b.size, n * ACT_DIM), dev)?;

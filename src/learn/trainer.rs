@@ -25,7 +25,7 @@ use crate::emotion::Emotion;
 use crate::error::Result;
 use crate::frame::push_frame;
 use crate::icm::Icm;
-use crate::maddpg::{Losses, Maddpg};
+use crate::maddpg::{action_pairs, Losses, Maddpg};
 use crate::metrics::MetricRow;
 use crate::obs::{obs_dim, observe};
 use crate::prey::{observe_prey, prey_obs_dim, prey_reward, Prey};
@@ -265,10 +265,7 @@ impl Trainer {
         for a in &mut act {
             *a = (*a as f64 + self.sums.sigma * self.rng.normal()).clamp(-1.0, 1.0) as f32;
         }
-        let actions: Vec<[f64; 2]> = act
-            .chunks_exact(2)
-            .map(|a| [a[0] as f64, a[1] as f64])
-            .collect();
+        let actions = action_pairs(&act);
         // The learned target acts like a chaser: its actor plus the same noise, clipped.
         let target_act = match &self.prey {
             Some(prey) => {
@@ -462,13 +459,7 @@ impl Trainer {
     /// Greedy episodes (no noise) on a copy of the task, drawing starts and the target's noise
     /// from `Rng::new(seed)`; training state is not touched.
     pub fn evaluate(&self, episodes: usize, seed: u64, with_frames: bool) -> Result<Evaluation> {
-        let chasers = |_: &Scenario, obs: &[f32]| {
-            let act = self.agents.act(obs)?;
-            Ok(act
-                .chunks_exact(2)
-                .map(|a| [a[0] as f64, a[1] as f64])
-                .collect())
-        };
+        let chasers = |_: &Scenario, obs: &[f32]| Ok(action_pairs(&self.agents.act(obs)?));
         // A learned target plays its final actor, without noise, as the chasers do.
         let target = |sc: &Scenario| match &self.prey {
             Some(prey) => {

@@ -202,10 +202,7 @@ impl Playground {
         let mut obs = vec![0f32; team.chasers * obs_dim(team)];
         observe(&play.sc, &mut obs);
         let act = self.tr.agents.act(&obs).map_err(js)?;
-        let chasers: Vec<[f64; 2]> = act
-            .chunks_exact(2)
-            .map(|a| [a[0] as f64, a[1] as f64])
-            .collect();
+        let chasers = crate::maddpg::action_pairs(&act);
         let dir = DVec2::new(dx, dy);
         let target = play
             .sc

@@ -42,13 +42,13 @@ fn add_grads(acc: &mut Grads, g: &Grads) {
 impl Icm {
     fn layers(&self, which: usize) -> Result<Layers> {
         let (name, dims) = &self.dims[which];
-        Layers::read(&self.vm, name, self.n, dims)
+        Layers::read(&self.vm, name, self.team.chasers, dims)
     }
 
     /// [`Icm::bonus`] on the one-row passes, over a copy of the parameters read once after each
     /// change: `eta * 0.5 |f(phi(o), a) - phi(o')|^2` per chaser.
     pub fn bonus_fast(&self, obs: &[f32], act: &[f32], next: &[f32]) -> Result<Vec<f32>> {
-        let (nc, od) = (self.n, self.od);
+        let (nc, od) = (self.team.chasers, crate::obs::obs_dim(self.team));
         let f = self.cfg.feature;
         let mut cache = self.cache.borrow_mut();
         if cache.is_none() {
@@ -90,7 +90,7 @@ impl Icm {
     /// the inverse and forward models into both encodings, then through the encoder twice.
     pub fn update_fast(&mut self, b: &Batch, grad_clip: f64) -> Result<f64> {
         self.params_changed();
-        let (nc, od) = (self.n, self.od);
+        let (nc, od) = (self.team.chasers, crate::obs::obs_dim(self.team));
         let (bs, f) = (b.size, self.cfg.feature);
         let beta = self.cfg.beta as f32;
         let (encoder, inverse, model) = (self.layers(0)?, self.layers(1)?, self.layers(2)?);

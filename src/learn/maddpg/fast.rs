@@ -75,7 +75,7 @@ impl Maddpg {
     /// `rng`, delayed actor and target steps) where they are on.
     pub fn update_fast(&mut self, b: &Batch, rng: &mut Rng) -> Result<Losses> {
         self.actors_changed();
-        let (n, od) = (self.n, self.od);
+        let (n, od) = (self.team.chasers, crate::obs::obs_dim(self.team));
         let bs = b.size;
         let (jo, ja) = (n * od, n * ACT_DIM);
         let ci = jo + ja; // a critic's input: every observation, then every action

@@ -203,3 +203,52 @@ fn actions_equal_candles_and_follow_updates_and_loaded_weights() {
     assert_ne!(before, after);
     assert_eq!(after, b2.agents.act(obs).unwrap());
 }
+
+#[test]
+fn one_row_forward_equals_the_plain_loop_to_the_bit() {
+    // Widths that are not multiples of the 32-output register block (the rest takes the plain
+    // loop), inputs with zeros (skipped), and the ReLU written as a compare and select: the
+    // acting path must give exactly what input-by-input accumulation gives, since committed
+    // runs depend on it.
+    let dims = [9, 70, 64, 2];
+    let vm = VarMap::new();
+    init_mlp(&vm, "net", 2, &dims, &mut Rng::new(8)).unwrap();
+    let layers = Layers::read(&vm, "net", 2, &dims).unwrap();
+    let mut x = vec![0f32; 2 * 9];
+    Rng::new(9).fill_uniform(&mut x, 1.0);
+    x[3] = 0.0;
+    x[9 + 5] = -0.0;
+    let mut s = Scratch::default();
+    for chaser in 0..2 {
+        let input = &x[chaser * 9..(chaser + 1) * 9];
+        let mut a = input.to_vec();
+        for k in 0..3 {
+            let (din, dout) = (dims[k], dims[k + 1]);
+            let w = &layers.w[k][chaser * din * dout..(chaser + 1) * din * dout];
+            let b = &layers.b[k][chaser * dout..(chaser + 1) * dout];
+            let mut z = vec![0f32; dout];
+            for (i, ai) in a.iter().enumerate() {
+                for (j, zj) in z.iter_mut().enumerate() {
+                    *zj += ai * w[i * dout + j];
+                }
+            }
+            for (zj, bj) in z.iter_mut().zip(b) {
+                *zj += bj;
+                if k < 2 && *zj < 0.0 {
+                    *zj = 0.0;
+                }
+            }
+            a = z;
+        }
+        let view = View {
+            data: &x,
+            offset: chaser * 9,
+            stride: 9,
+        };
+        let t = forward(&layers, chaser, view, 1, &mut s);
+        let got: Vec<u32> = t.output().iter().map(|v| v.to_bits()).collect();
+        let want: Vec<u32> = a.iter().map(|v| v.to_bits()).collect();
+        assert_eq!(got, want, "chaser {chaser}: {:?} vs {:?}", t.output(), a);
+        s.recycle(t);
+    }
+}

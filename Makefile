@@ -162,15 +162,21 @@ ablations-table:
 	python3 results/ablations-table.py > results/ablations.md
 
 # The training benchmark, native and wasm under Node, the same workload (src/experiments/bench.rs):
-# target/bench/native.json and target/bench/wasm-node.json, then the wasm/native ratios.
+# target/bench/native.json and target/bench/wasm-node.json, then the wasm/native ratios. With
+# BENCH_CHROMIUM=1 also in headless Chromium (the page's wasm package, in a module worker):
+# target/bench/wasm-chromium.json. With a BENCH_PYTHON that imports torch, PyTorch's round too.
 BENCH_PYTHON ?= python3
 BENCH_SCALE ?= 1
+BENCH_CHROMIUM ?=
 bench: tools-rust
 	cargo build --release --quiet --bin maddpg-e
 	@mkdir -p target/bench
+	@rm -f target/bench/wasm-chromium.json
 	RAYON_NUM_THREADS=1 target/release/maddpg-e bench --json --scale $(BENCH_SCALE) --out target/bench/native.json
 	wasm-pack build --release --target nodejs --out-dir target/pkg-node
 	node bench/wasm-node.mjs $(BENCH_SCALE) target/bench/wasm-node.json
+	@if [ -n "$(BENCH_CHROMIUM)" ]; then $(MAKE) --no-print-directory tools-chromium dist && \
+	  node tests/browser/bench-wasm.mjs $(BENCH_SCALE) target/bench/wasm-chromium.json; fi
 	@python3 -c 'import json; n = json.load(open("target/bench/native.json")); w = json.load(open("target/bench/wasm-node.json")); \
 	  r = lambda a, b: "%.2fx" % (a / b); print("wasm/native: env", r(w["env_steps_per_s"], n["env_steps_per_s"]), \
 	  "| rounds 1024", r(w["update_rounds_per_s"]["1024"], n["update_rounds_per_s"]["1024"]), \
@@ -181,11 +187,12 @@ bench: tools-rust
 	  r(n["icm_update_candle_ms"], n["icm_update_ms"]), "wasm", r(w["icm_update_candle_ms"], w["icm_update_ms"]))'
 	@if $(BENCH_PYTHON) -c 'import torch' 2>/dev/null; then \
 	  $(BENCH_PYTHON) bench/torch_update.py $(BENCH_SCALE) target/bench/torch.json && \
-	  python3 -c 'import json; t = json.load(open("target/bench/torch.json")); \
+	  python3 -c 'import json, os; t = json.load(open("target/bench/torch.json")); \
 	    r = lambda f: " | ".join("%s %.2fx" % (k, f(k)) for k in ("1024", "256")); \
 	    [print(name + "/PyTorch rounds:", r(lambda k: j["update_rounds_per_s"][k] / t["update_rounds_per_s"][k]), \
 	      "| act %.2fx" % (t["act_us"] / j["act_us"])) \
-	     for name, j in (("native", json.load(open("target/bench/native.json"))), ("wasm", json.load(open("target/bench/wasm-node.json"))))]'; \
+	     for name, f in (("native", "native"), ("wasm (Node)", "wasm-node"), ("wasm (Chromium)", "wasm-chromium")) \
+	     if os.path.exists("target/bench/%s.json" % f) for j in [json.load(open("target/bench/%s.json" % f))]]'; \
 	else echo "PyTorch side skipped: $(BENCH_PYTHON) cannot import torch (pip install -r bench/requirements-torch.txt, or BENCH_PYTHON=...)"; fi
 
 bench-update:

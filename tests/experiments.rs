@@ -621,9 +621,9 @@ fn eval_draws_the_first_episodes_paths() {
     // The caption says what the evaluation counted: the one episode caught or not.
     let caught = printed["success_rate"].as_f64().unwrap() == 1.0;
     let want = if caught {
-        "target contained at step"
+        "target searched at step"
     } else {
-        "not contained in 50 steps"
+        "not searched in 50 steps"
     };
     assert!(svg.contains(want), "{want} not in the figure");
     assert!(svg.contains("encircle team, fixed1") && svg.contains("chaser 3"));

@@ -45,9 +45,11 @@ fn draw<DB: DrawingBackend>(
     let last = n - 1;
     let steps = at(last, header_offset("step").expect("a header field")) as usize;
     let caught = at(last, header_offset("terminated").expect("a header field")) > 0.5;
+    // The paper's verb: under either criterion (`touch` or eq. 15's `contain`) the chasers have
+    // "searched" the target; "contained" was wrong for `touch` runs.
     let outcome = match caught {
-        true => format!("target contained at step {steps}"),
-        false => format!("not contained in {steps} steps"),
+        true => format!("target searched at step {steps}"),
+        false => format!("not searched in {steps} steps"),
     };
     let mut chart = ChartBuilder::on(root)
         .caption(format!("{title}: {outcome}"), ("sans-serif", 18))

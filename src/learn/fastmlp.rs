@@ -255,9 +255,9 @@ pub fn forward(l: &Layers, chaser: usize, x: View, rows: usize, s: &mut Scratch)
             s.take_any(rows * dout) // written whole by the matmul
         };
         if rows == 1 {
-            // One row (acting): a plain loop beats the kernel's set-up for a vector. An input
-            // at 0 (a ReLU's: about half of a hidden layer's) adds nothing and is skipped: z
-            // starts at +0 and never becomes -0, so z + 0 w = z to the bit.
+            // One row (acting): `row_times` beats the kernel's set-up for a vector. It skips
+            // an input at 0 (a ReLU's: about half of a hidden layer's): z starts at +0 and
+            // never becomes -0, so z + 0 w = z to the bit.
             let a = match k {
                 0 => &x.data[x.offset..x.offset + din],
                 _ => &outs[k - 1][..],
@@ -284,7 +284,7 @@ pub fn forward(l: &Layers, chaser: usize, x: View, rows: usize, s: &mut Scratch)
                     // ReLU as a compare and select: `f32::max` must return the operand that
                     // is not NaN, which wasm's `f32.max` does not, so in wasm it became a call
                     // to `fmaxf` per element (10 % of `bench`'s time under Node). Same values:
-                    // y + b is never -0 for a bias that is not +-0, and NaN gives 0 either way.
+                    // v + b is never -0 for a bias that is not +-0, and NaN gives 0 either way.
                     let y = *v + b;
                     *v = if y > 0.0 { y } else { 0.0 };
                 }

@@ -11,7 +11,8 @@ import { browser } from './harness.mjs';
 const here = path.dirname(fileURLToPath(import.meta.url));
 const PKG = path.resolve(here, '../../pkg');
 const scale = Number(process.argv[2] || 1);
-const TYPES = { '.js': 'text/javascript', '.wasm': 'application/wasm', '.html': 'text/html' };
+if (!fs.existsSync(path.join(PKG, 'maddpg_e.js'))) throw new Error('pkg/ is missing: run make dist first');
+const TYPES = { '.js': 'text/javascript', '.wasm': 'application/wasm' };
 const WORKER = `import init, { bench_json } from '/maddpg_e.js';
 onmessage = async (e) => { await init(); postMessage(bench_json(e.data)); };`;
 const PAGE = `<!doctype html><script type="module">
@@ -41,7 +42,6 @@ const server = http.createServer((req, res) => {
 await new Promise((r) => server.listen(0, '127.0.0.1', r));
 const chrome = await browser();
 try {
-  if (!fs.existsSync(path.join(PKG, 'maddpg_e.js'))) throw new Error('pkg/ is missing: run make dist first');
   const page = await chrome.newPage();
   await page.goto(`http://127.0.0.1:${server.address().port}/`);
   const json = JSON.parse(await page.evaluate(() => window.result));

@@ -192,6 +192,11 @@ pub struct TrainConfig {
     /// exploration noise, and stored like any other; the actors act from the next one on. 0
     /// (both presets) is the paper's: no demonstrations.
     pub demo_episodes: usize,
+    /// A curriculum on section 3.1's penalties (Bengio et al. 2009): what the critics learn
+    /// from carries r2, r3 and r4 scaled by `min(1, episode / penalty_ramp)`, so that the
+    /// chasers learn to approach before they learn to fear; the reported returns and the
+    /// emotion counts are the task's own. 0 (both presets) is the paper's: full penalties.
+    pub penalty_ramp: usize,
     /// The curiosity module of `maddpg-icm`.
     pub icm: IcmConfig,
 }
@@ -223,6 +228,7 @@ impl Default for TrainConfig {
             target_noise_clip: 0.5,
             policy_delay: 1,
             demo_episodes: 0,
+            penalty_ramp: 0,
             icm: IcmConfig::default(),
         }
     }
@@ -265,6 +271,10 @@ pub struct BodySpec {
     pub accel: f64,
     /// Turn rate at full steer, rad/s (paper dynamics only).
     pub turn_rate: f64,
+    /// Lowest speed (paper dynamics only): SPEC 1.1 clamps eq. 4's speed to [0, max_speed];
+    /// below 0 the mover may drive backwards, down to this.
+    #[serde(default)]
+    pub min_speed: f64,
 }
 
 /// MPE's physical constants (MPE2 `core.World`), used by the `mpe` dynamics only.
@@ -339,12 +349,14 @@ impl Default for WorldConfig {
                 max_speed: 1.0,
                 accel: 3.0,
                 turn_rate: 5.0,
+                min_speed: 0.0,
             },
             target: BodySpec {
                 radius: 0.05,
                 max_speed: 1.3,
                 accel: 4.0,
                 turn_rate: 6.0,
+                min_speed: 0.0,
             },
             obstacle_radius: 0.2,
             chasers: 3,
@@ -453,6 +465,19 @@ pub struct TaskConfig {
     pub evade: EvadeConfig,
     /// The `random` behaviour: standard deviation of the heading change per step, radians.
     pub walk_turn_noise: f64,
+    /// The frame of the observation's relative vectors; SPEC 1.4: `world`.
+    pub obs_frame: ObsFrame,
+}
+
+/// The frame in which a chaser observes the others (obstacles, teammates, the target).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ObsFrame {
+    /// The arena's axes (SPEC 1.4).
+    #[default]
+    World,
+    /// Rotated by minus the chaser's heading: x ahead, y to the left.
+    Body,
 }
 
 impl Default for TaskConfig {
@@ -467,6 +492,7 @@ impl Default for TaskConfig {
             random_obstacle_box: 0.7,
             evade: EvadeConfig::default(),
             walk_turn_noise: 0.5,
+            obs_frame: ObsFrame::World,
         }
     }
 }
@@ -642,6 +668,13 @@ impl BodySpec {
             0.0,
             100.0,
             true,
+        );
+        c.range(
+            &format!("{name}.min_speed"),
+            self.min_speed,
+            -self.max_speed,
+            0.0,
+            false,
         );
     }
 }
@@ -910,6 +943,7 @@ impl Config {
             ),
         );
         c.count("train.demo_episodes", t.demo_episodes, 0, t.episodes);
+        c.count("train.penalty_ramp", t.penalty_ramp, 0, t.episodes);
         c.range("train.icm.eta", t.icm.eta, 0.0, 1e3, false);
         c.range("train.icm.beta", t.icm.beta, 0.0, 1.0, false);
         c.range("train.icm.lr", t.icm.lr, 0.0, 1.0, true);

@@ -100,6 +100,35 @@ fn eq4_clamps_speed_to_zero_and_max_and_wraps_heading() {
 }
 
 #[test]
+fn a_negative_min_speed_lets_a_chaser_reverse_down_to_it() {
+    let mut cfg = Config::default().world;
+    cfg.chaser.min_speed = -0.5;
+    let mut w = World::new(cfg);
+    w.obstacles = far_obstacles().to_vec();
+    w.place_mover(0, v(0.0, 0.0), 0.0, 0.0);
+    // Full brake from rest: v = 0 - 3 * 0.1 = -0.3, p = -0.3 * 0.1 (1, 0); then -0.5 (clamped).
+    w.step(&[[0.0, -1.0], [0.0; 2], [0.0; 2], [0.0; 2]]);
+    assert!((w.movers[0].speed + 0.3).abs() < EPS);
+    assert!((w.movers[0].pos.x + 0.03).abs() < EPS);
+    assert!((w.movers[0].vel.x + 0.3).abs() < EPS);
+    w.step(&[[0.0, -1.0], [0.0; 2], [0.0; 2], [0.0; 2]]);
+    assert!((w.movers[0].speed + 0.5).abs() < EPS);
+    assert!((w.movers[0].pos.x + 0.08).abs() < EPS);
+    // The target keeps SPEC's clamp at 0.
+    w.place_mover(TARGET, v(0.0, 0.5), 0.0, 0.0);
+    w.step(&[[0.0; 2], [0.0; 2], [0.0; 2], [0.0, -1.0]]);
+    assert_eq!(w.movers[TARGET].speed, 0.0);
+    // Below -max_speed is refused in words.
+    let mut bad = Config::default();
+    bad.world.chaser.min_speed = -1.5;
+    let err = bad.validate().unwrap_err().to_string();
+    assert!(
+        err.contains("world.chaser.min_speed = -1.5 is outside [-1, 0]"),
+        "{err}"
+    );
+}
+
+#[test]
 fn obstacles_are_solid_and_cost_r2() {
     // Chaser 0 at the origin heading +x at full speed; an obstacle centred at (0.3, 0).
     let mut sc = scene(

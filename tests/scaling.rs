@@ -8,7 +8,7 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use glam::DVec2;
-use maddpg_e::config::{Algorithm, Config, Start, TargetBehaviour};
+use maddpg_e::config::{Algorithm, Config, ObsFrame, Start, TargetBehaviour};
 use maddpg_e::evaluate::evaluate;
 use maddpg_e::frame::{entity_kinds, entity_offset, frame_len, push_frame};
 use maddpg_e::obs::{field, obs_dim, obs_fields, observe};
@@ -85,6 +85,44 @@ fn five_chasers_and_one_obstacle_observe_by_hand() {
         -0.9, -0.5, // the obstacle, relative
         -0.3, 0.0, -0.2, 0.0, -0.1, 0.0, 0.1, 0.5, // chasers 0, 1, 2 and 4, relative
         -0.4, -0.5, // the target, relative (0.64 away, within sense range)
+        0.0, 0.0, 1.0, // at rest, seen
+    ];
+    for (k, (&got, &w)) in chaser3.iter().zip(&want).enumerate() {
+        assert!((got as f64 - w).abs() < 1e-6, "offset {k}: {got} != {w}");
+    }
+}
+
+#[test]
+fn the_body_frame_turns_every_relative_vector_by_minus_the_heading() {
+    let mut cfg = world(5, 1, 1);
+    cfg.task.obs_frame = ObsFrame::Body;
+    let mut sc = Scenario::new(&cfg);
+    let start = StartState {
+        chasers: vec![
+            v(0.1, 0.0),
+            v(0.2, 0.0),
+            v(0.3, 0.0),
+            v(0.4, 0.0),
+            v(0.5, 0.5),
+        ],
+        target: v(0.0, -0.5),
+        obstacles: vec![v(-0.5, -0.5)],
+    };
+    // Chaser 3 heads north (pi / 2): ahead is +y, its left is -x.
+    sc.reset_to(
+        &start,
+        &[0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.0],
+    );
+    let mut o = vec![0f32; 5 * 20];
+    observe(&sc, &mut o);
+    let chaser3 = &o[3 * 20..4 * 20];
+    // A world vector (x, y) is (y, -x) in this frame: (ahead, left).
+    let want: [f64; 20] = [
+        0.0, 1.0, 0.0, // heading (cos, sin) stays in the world's axes, speed 0
+        0.4, 0.0, // own position stays in the world's axes
+        -0.5, 0.9, // the obstacle at (-0.9, -0.5): behind and to the left
+        0.0, 0.3, 0.0, 0.2, 0.0, 0.1, 0.5, -0.1, // chasers 0, 1, 2 and 4
+        -0.5, 0.4, // the target at (-0.4, -0.5)
         0.0, 0.0, 1.0, // at rest, seen
     ];
     for (k, (&got, &w)) in chaser3.iter().zip(&want).enumerate() {

@@ -34,6 +34,9 @@ pub struct Evaluation {
     /// Successful episodes with at least two chasers within [`TEAM_RADIUS`] of the target at
     /// the catch.
     pub team_catches: usize,
+    /// Mean over episodes of the episode's summed team reward, extrinsic (eq. 5 without the
+    /// emotion term, averaged over chasers), what a standing team is to be compared with.
+    pub mean_return: f64,
     /// Flat frames (see `frame.rs`) of the first episode, start included, if asked for.
     pub frames: Vec<f32>,
 }
@@ -83,7 +86,7 @@ pub fn evaluate_against(
         episodes,
         ..Evaluation::default()
     };
-    let mut time_sum = 0.0;
+    let (mut time_sum, mut return_sum) = (0.0, 0.0);
     for k in 0..episodes {
         sc.reset(&mut rng);
         let record = with_frames && k == 0;
@@ -95,6 +98,8 @@ pub fn evaluate_against(
             let actions = act(&sc, &obs)?;
             let t = target(&sc)?;
             let out = sc.step(&actions, t, &mut rng);
+            let rewards = &out.rewards[..team.chasers];
+            return_sum += rewards.iter().map(|r| r.extrinsic()).sum::<f64>() / team.chasers as f64;
             if record {
                 push_frame(&sc, k + 1, Some(&out), &mut ev.frames);
             }
@@ -116,10 +121,14 @@ pub fn evaluate_against(
         ev.successes += found.is_some() as usize;
         time_sum += found.unwrap_or(cfg.task.episode_len) as f64 * cfg.world.dt;
     }
-    ev.mean_search_time = if episodes > 0 {
-        time_sum / episodes as f64
-    } else {
-        0.0
+    let per_episode = |x: f64| {
+        if episodes > 0 {
+            x / episodes as f64
+        } else {
+            0.0
+        }
     };
+    ev.mean_search_time = per_episode(time_sum);
+    ev.mean_return = per_episode(return_sum);
     Ok(ev)
 }

@@ -78,6 +78,7 @@ pub fn observe(sc: &Scenario, out: &mut [f32]) {
     assert_eq!(out.len(), n * dim, "observation buffer size");
     let target = *w.target();
     let max_speed = w.cfg.chaser.max_speed;
+    let body = sc.cfg.task.obs_frame == crate::config::ObsFrame::Body;
     let rel_target = |me: glam::DVec2| {
         let rel = target.pos - me;
         let seen = rel.length() <= sc.cfg.task.sense_range;
@@ -93,6 +94,11 @@ pub fn observe(sc: &Scenario, out: &mut [f32]) {
         let (obstacles, rest) = rest.split_at_mut(2 * team.obstacles);
         let (chasers, tail) = rest.split_at_mut(2 * (n - 1));
         let f = |v: f64| v as f32;
+        // task.obs_frame = body: (v . dir, dir x v), ahead and to the left.
+        let rot = |x: f64, y: f64| match body {
+            true => [x * me.dir.x + y * me.dir.y, me.dir.x * y - me.dir.y * x],
+            false => [x, y],
+        };
         own.copy_from_slice(&[
             f(me.dir.x),
             f(me.dir.y),
@@ -101,13 +107,18 @@ pub fn observe(sc: &Scenario, out: &mut [f32]) {
             f(me.pos.y),
         ]);
         for (xy, ob) in obstacles.chunks_exact_mut(2).zip(&w.obstacles) {
-            xy.copy_from_slice(&[f(ob.x - me.pos.x), f(ob.y - me.pos.y)]);
+            let [x, y] = rot(ob.x - me.pos.x, ob.y - me.pos.y);
+            xy.copy_from_slice(&[f(x), f(y)]);
         }
         let others = w.chasers().iter().enumerate().filter(|&(j, _)| j != i);
         for (xy, (_, c)) in chasers.chunks_exact_mut(2).zip(others) {
-            xy.copy_from_slice(&[f(c.pos.x - me.pos.x), f(c.pos.y - me.pos.y)]);
+            let [x, y] = rot(c.pos.x - me.pos.x, c.pos.y - me.pos.y);
+            xy.copy_from_slice(&[f(x), f(y)]);
         }
-        for (t, v) in tail.iter_mut().zip(rel_target(me.pos)) {
+        let mut tv = rel_target(me.pos);
+        [tv[0], tv[1]] = rot(tv[0], tv[1]);
+        [tv[2], tv[3]] = rot(tv[2], tv[3]);
+        for (t, v) in tail.iter_mut().zip(tv) {
             *t = f(v);
         }
     }

@@ -226,9 +226,10 @@ impl World {
         for (i, a) in actions.iter().enumerate() {
             let spec = *self.spec(i);
             let m = &mut self.movers[i];
-            // eq. 4: turn, accelerate (clamped to [0, max_speed]), move along the heading.
+            // eq. 4: turn, accelerate (clamped to [min_speed, max_speed], SPEC: [0, max_speed]),
+            // move along the heading.
             m.heading = wrap_angle(m.heading + a[0] * spec.turn_rate * dt);
-            m.speed = (m.speed + a[1] * spec.accel * dt).clamp(0.0, spec.max_speed);
+            m.speed = (m.speed + a[1] * spec.accel * dt).clamp(spec.min_speed, spec.max_speed);
             m.dir = DVec2::from_angle(m.heading);
             m.pos += m.speed * m.dir * dt;
             m.vel = m.speed * m.dir;

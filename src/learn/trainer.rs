@@ -31,7 +31,7 @@ use crate::obs::{obs_dim, observe};
 use crate::prey::{observe_prey, prey_obs_dim, prey_reward, Prey};
 use crate::replay::{Replay, Transition};
 use crate::rng::Rng;
-use crate::scenario::Scenario;
+use crate::scenario::{RewardParts, Scenario};
 use crate::scripted::Policy;
 
 /// A transition of the running episode, kept aside until C_m is known (`relabel` timing).
@@ -299,6 +299,21 @@ impl Trainer {
         let mean = |v: &[f64]| v.iter().sum::<f64>() / n as f64;
         self.sums.ext += mean(&ext);
         self.sums.env += mean(&env);
+        // train.penalty_ramp: the critics learn from r2-r4 scaled by the curriculum's factor.
+        let s = self.penalty_scale();
+        let (ext, env) = if s < 1.0 {
+            let pen = |r: &RewardParts| s * (r.obstacle + r.crowd + r.bound);
+            let parts = &out.rewards[..n];
+            (
+                parts
+                    .iter()
+                    .map(|r| r.distance + r.search + pen(r))
+                    .collect(),
+                parts.iter().map(|r| r.search + pen(r)).collect(),
+            )
+        } else {
+            (ext, env)
+        };
 
         match self.cfg.train.algorithm {
             Algorithm::MaddpgE if self.cfg.emotion.timing == Timing::Relabel => {
@@ -349,6 +364,14 @@ impl Trainer {
             self.between_episodes = true;
         }
         Ok(())
+    }
+
+    /// The factor of r2-r4 in what the critics learn from in this episode (`train.penalty_ramp`).
+    fn penalty_scale(&self) -> f64 {
+        match self.cfg.train.penalty_ramp {
+            0 => 1.0,
+            ramp => (self.episode as f64 / ramp as f64).min(1.0),
+        }
     }
 
     /// What each critic learns from (SPEC 2): the team mean R(t) for all, or each its own R_i.

@@ -413,6 +413,7 @@ fn run(cmd: Command) -> Result<i32, Error> {
                     "seed": seed,
                     "success_rate": ev.success_rate(),
                     "mean_search_time": ev.mean_search_time,
+                    "mean_return": ev.mean_return,
                     "team_catch_share": if ev.successes > 0 {
                         ev.team_catches as f64 / ev.successes as f64
                     } else {

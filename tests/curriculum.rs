@@ -1,0 +1,94 @@
+//! `train.penalty_ramp`: the critics learn from r2-r4 scaled by `min(1, episode / ramp)`, while
+//! the reported returns stay the task's own. Checked on runs that never update (so that every
+//! run takes the same steps): the metric rows agree, and the replay's rewards differ from the
+//! unramped run's by exactly the unscaled part of the penalties.
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+use maddpg_e::config::{Algorithm, Config, Start, TargetBehaviour};
+use maddpg_e::trainer::Trainer;
+
+/// Four short episodes of MADDPG on random starts, before any update.
+fn run(ramp: usize) -> (Vec<(f64, usize, usize)>, Vec<f32>) {
+    let mut cfg = Config::preset("browser").unwrap();
+    cfg.train.algorithm = Algorithm::Maddpg;
+    cfg.train.episodes = 4;
+    cfg.train.learning_starts = 10_000;
+    cfg.train.penalty_ramp = ramp;
+    cfg.train.seed = 5;
+    cfg.task.start = Start::Random;
+    cfg.task.target = TargetBehaviour::Static;
+    let mut t = Trainer::new(cfg).unwrap();
+    while !t.finished() {
+        t.run_episode().unwrap();
+    }
+    let rows = t
+        .take_rows()
+        .iter()
+        .map(|r| (r.return_ext, r.collisions, r.steps))
+        .collect();
+    let parts = t.snapshot_parts().unwrap();
+    let (data, len) = parts.replay;
+    // A record: obs [3 * 18] | act [3 * 2] | rew [3] | next_obs | terminated; the team reward
+    // is the same for the three critics.
+    let rew = data.chunks_exact(len).map(|r| r[3 * 18 + 6]).collect();
+    (rows, rew)
+}
+
+#[test]
+fn the_ramp_scales_what_the_critics_learn_and_nothing_reported() {
+    let (rows0, rew0) = run(0);
+    let (rows2, rew2) = run(2);
+    let (rows4, rew4) = run(4);
+    // The same steps, the same reported returns and collisions.
+    assert_eq!(rows0, rows2);
+    assert_eq!(rows0, rows4);
+    assert!(
+        rows0.iter().map(|r| r.1).sum::<usize>() > 0,
+        "no collision to scale"
+    );
+    let steps: Vec<usize> = rows0.iter().map(|r| r.2).collect();
+    assert_eq!(rew0.len(), steps.iter().sum::<usize>());
+    // What the ramp removed per step: (1 - s) times the (negative) penalties' team mean.
+    let removed = |rew: &[f32]| -> Vec<f64> {
+        rew.iter()
+            .zip(&rew0)
+            .map(|(a, b)| (*a - *b) as f64)
+            .collect()
+    };
+    let (d2, d4) = (removed(&rew2), removed(&rew4));
+    let mut at = 0;
+    let mut strict = 0;
+    for (ep, &n) in steps.iter().enumerate() {
+        // Factors of episode ep (0-based): ramp 2 gives 0, 0.5, 1, 1; ramp 4 gives 0, 0.25,
+        // 0.5, 0.75. So what ramp 4 removes is (1 - s4) / (1 - s2) of what ramp 2 removes,
+        // and ramp 2 removes nothing from episode 3 on.
+        let s2 = (ep as f64 / 2.0).min(1.0);
+        let s4 = ep as f64 / 4.0;
+        for k in at..at + n {
+            assert!(
+                d4[k] >= -1e-6,
+                "episode {ep}, step {k}: a penalty added, {}",
+                d4[k]
+            );
+            if s2 < 1.0 {
+                let want = d2[k] * (1.0 - s4) / (1.0 - s2);
+                assert!(
+                    (d4[k] - want).abs() < 1e-5,
+                    "episode {ep}, step {k}: {} != {want}",
+                    d4[k]
+                );
+            } else {
+                assert!(
+                    d2[k].abs() < 1e-6,
+                    "episode {ep}, step {k}: full penalties, {}",
+                    d2[k]
+                );
+            }
+            strict += (d4[k] > 1e-3) as usize;
+        }
+        at += n;
+    }
+    assert!(strict > 0, "no penalty was scaled");
+}

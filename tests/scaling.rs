@@ -35,6 +35,21 @@ fn world(chasers: usize, obstacles: usize, episodes: usize) -> Config {
     cfg
 }
 
+/// Five chasers in a row, one at (0.5, 0.5), the target below them, one obstacle.
+fn five_and_one() -> StartState {
+    StartState {
+        chasers: vec![
+            v(0.1, 0.0),
+            v(0.2, 0.0),
+            v(0.3, 0.0),
+            v(0.4, 0.0),
+            v(0.5, 0.5),
+        ],
+        target: v(0.0, -0.5),
+        obstacles: vec![v(-0.5, -0.5)],
+    }
+}
+
 #[test]
 fn five_chasers_and_one_obstacle_observe_by_hand() {
     let team = Team {
@@ -64,17 +79,7 @@ fn five_chasers_and_one_obstacle_observe_by_hand() {
     assert_eq!(field("target_seen").unwrap().offset, 17);
 
     let mut sc = Scenario::new(&world(5, 1, 1));
-    let start = StartState {
-        chasers: vec![
-            v(0.1, 0.0),
-            v(0.2, 0.0),
-            v(0.3, 0.0),
-            v(0.4, 0.0),
-            v(0.5, 0.5),
-        ],
-        target: v(0.0, -0.5),
-        obstacles: vec![v(-0.5, -0.5)],
-    };
+    let start = five_and_one();
     sc.reset_to(&start, &[0.0; 6]);
     let mut o = vec![0f32; 5 * 20];
     observe(&sc, &mut o);
@@ -97,17 +102,7 @@ fn the_body_frame_turns_every_relative_vector_by_minus_the_heading() {
     let mut cfg = world(5, 1, 1);
     cfg.task.obs_frame = ObsFrame::Body;
     let mut sc = Scenario::new(&cfg);
-    let start = StartState {
-        chasers: vec![
-            v(0.1, 0.0),
-            v(0.2, 0.0),
-            v(0.3, 0.0),
-            v(0.4, 0.0),
-            v(0.5, 0.5),
-        ],
-        target: v(0.0, -0.5),
-        obstacles: vec![v(-0.5, -0.5)],
-    };
+    let start = five_and_one();
     // Chaser 3 heads north (pi / 2): ahead is +y, its left is -x.
     sc.reset_to(
         &start,

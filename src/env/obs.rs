@@ -13,6 +13,10 @@
 //! | 15 | 2 | `target_vel` | the target's velocity (0 out of range) |
 //! | 17 | 1 | `target_seen` | 1 if the target is within `task.sense_range`, else 0 |
 //!
+//! With `task.obs_frame = body` the relative vectors (`obstacles`, `chasers`, `target_pos`,
+//! `target_vel`) are turned by minus the chaser's heading: (ahead, to the left); the heading and
+//! the own position stay in the arena's axes.
+//!
 //! ```
 //! use maddpg_e::obs::{field, obs_dim, obs_fields};
 //! use maddpg_e::world::Team;

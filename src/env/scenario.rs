@@ -83,6 +83,13 @@ impl RewardParts {
     pub fn extrinsic(&self) -> f64 {
         self.distance + self.env()
     }
+
+    /// [`RewardParts::extrinsic`] and [`RewardParts::env`] with the penalties r2 + r3 + r4
+    /// scaled by `s` (`train.penalty_ramp`'s curriculum).
+    pub fn with_penalties_scaled(&self, s: f64) -> (f64, f64) {
+        let pen = s * (self.obstacle + self.crowd + self.bound);
+        (self.distance + self.search + pen, self.search + pen)
+    }
 }
 
 /// What one step produced. The per-chaser arrays hold `world.chasers` entries; the rest, up

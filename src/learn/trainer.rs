@@ -31,7 +31,7 @@ use crate::obs::{obs_dim, observe};
 use crate::prey::{observe_prey, prey_obs_dim, prey_reward, Prey};
 use crate::replay::{Replay, Transition};
 use crate::rng::Rng;
-use crate::scenario::{RewardParts, Scenario};
+use crate::scenario::Scenario;
 use crate::scripted::Policy;
 
 /// A transition of the running episode, kept aside until C_m is known (`relabel` timing).
@@ -302,15 +302,10 @@ impl Trainer {
         // train.penalty_ramp: the critics learn from r2-r4 scaled by the curriculum's factor.
         let s = self.penalty_scale();
         let (ext, env) = if s < 1.0 {
-            let pen = |r: &RewardParts| s * (r.obstacle + r.crowd + r.bound);
-            let parts = &out.rewards[..n];
-            (
-                parts
-                    .iter()
-                    .map(|r| r.distance + r.search + pen(r))
-                    .collect(),
-                parts.iter().map(|r| r.search + pen(r)).collect(),
-            )
+            out.rewards[..n]
+                .iter()
+                .map(|r| r.with_penalties_scaled(s))
+                .unzip()
         } else {
             (ext, env)
         };

@@ -197,6 +197,14 @@ pub struct TrainConfig {
     /// chasers learn to approach before they learn to fear; the reported returns and the
     /// emotion counts are the task's own. 0 (both presets) is the paper's: full penalties.
     pub penalty_ramp: usize,
+    /// A curriculum on eq. 15's distance clause (Bengio et al. 2009), under `contain` only: in
+    /// training episode m the target counts as inside chaser i's disc when
+    /// `|D_i - D_t| <= R_i - R_t + 2 R_t max(0, 1 - m / success_ramp)`, so that the first
+    /// episodes accept `touch`'s distance (R_i + R_t) and the tolerance shrinks linearly to the
+    /// paper's; the overlap clauses hold throughout. The episodes of the ramp end, and are
+    /// reported, by the relaxed test; greedy evaluation always uses eq. 15 itself. 0 (both
+    /// presets) is the paper's: eq. 15 from the first episode.
+    pub success_ramp: usize,
     /// The curiosity module of `maddpg-icm`.
     pub icm: IcmConfig,
 }
@@ -229,6 +237,7 @@ impl Default for TrainConfig {
             policy_delay: 1,
             demo_episodes: 0,
             penalty_ramp: 0,
+            success_ramp: 0,
             icm: IcmConfig::default(),
         }
     }
@@ -944,6 +953,15 @@ impl Config {
         );
         c.count("train.demo_episodes", t.demo_episodes, 0, t.episodes);
         c.count("train.penalty_ramp", t.penalty_ramp, 0, t.episodes);
+        c.count("train.success_ramp", t.success_ramp, 0, t.episodes);
+        c.require(
+            t.success_ramp == 0 || self.task.criterion == Criterion::Contain,
+            format!(
+                "train.success_ramp = {} relaxes eq. 15's distance, which task.criterion = touch \
+                 does not test; set it to 0, or task.criterion = contain",
+                t.success_ramp
+            ),
+        );
         c.range("train.icm.eta", t.icm.eta, 0.0, 1e3, false);
         c.range("train.icm.beta", t.icm.beta, 0.0, 1.0, false);
         c.range("train.icm.lr", t.icm.lr, 0.0, 1.0, true);

@@ -142,10 +142,30 @@ fn nearest_sends_the_nearest_chaser_and_the_others_stand() {
 }
 
 #[test]
+fn a_still_team_stands_and_earns_its_distance_terms_by_hand() {
+    // fixed1, a target at rest at (0, 0.1): the chasers stand 0.6325, 0.4 and 0.5831 from it
+    // (|(-0.6, 0.2)|, |(0, 0.4)|, |(0.5, -0.3)|), overlap nothing and keep off the bound, so
+    // each of the 50 steps is worth -0.1 times their mean distance.
+    let mut cfg = Config::preset("browser").unwrap();
+    cfg.task.start = Start::Fixed1;
+    cfg.task.target = TargetBehaviour::Static;
+    let d = [0.4f64.hypot(0.0), 0.6f64.hypot(0.2), 0.5f64.hypot(0.3)];
+    let want = 50.0 * -0.1 * d.iter().sum::<f64>() / 3.0;
+    let ev = evaluate(&cfg, 3, 1, false, |sc, _| Ok(Policy::Still.actions(sc))).unwrap();
+    assert_eq!(ev.successes, 0);
+    assert!(
+        (ev.mean_return - want).abs() < 1e-9,
+        "{} != {want}",
+        ev.mean_return
+    );
+    assert!((want + 2.6926).abs() < 1e-4, "{want}");
+}
+
+#[test]
 fn unknown_policies_are_refused_by_name() {
     let err = Policy::parse("swarm").unwrap_err().to_string();
     assert!(
-        err.contains("--policy = swarm is not one of greedy, encircle, nearest"),
+        err.contains("--policy = swarm is not one of still, greedy, encircle, nearest"),
         "{err}"
     );
 }

@@ -201,6 +201,9 @@ pub struct Scenario {
     walk_heading: f64,
     /// The evading target's candidate directions, computed once.
     headings: [DVec2; EVADE_HEADINGS],
+    /// Extra distance eq. 15's `|D_i - D_t| <= R_i - R_t` allows, set by the trainer for
+    /// `train.success_ramp`; 0 (eq. 15 itself) unless a trainer sets it.
+    pub contain_slack: f64,
 }
 
 /// How many directions the evading target considers.
@@ -218,6 +221,7 @@ impl Scenario {
             headings: std::array::from_fn(|k| {
                 DVec2::from_angle(std::f64::consts::TAU * k as f64 / EVADE_HEADINGS as f64)
             }),
+            contain_slack: 0.0,
         }
     }
 
@@ -367,7 +371,7 @@ impl Scenario {
             out.searched[i] = match self.cfg.task.criterion {
                 // eq. 15: no overlap with chasers or obstacles, and |D_i - D_t| <= R_i - R_t.
                 Criterion::Contain => {
-                    let inside = d <= rc - rt;
+                    let inside = d <= rc - rt + self.contain_slack;
                     out.blocked[i] = inside && (hit_obstacle || crowded);
                     inside && !out.blocked[i]
                 }

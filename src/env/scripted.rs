@@ -1,5 +1,7 @@
 //! Scripted reference teams, so that the task can be judged without learning:
 //!
+//! - `still`: every chaser brakes and stands where it starts: the team a learner that has
+//!   learned only to keep out of harm's way resembles, and the return it must beat;
 //! - `greedy`: every chaser heads straight for the target at full speed;
 //! - `nearest`: whichever chaser is nearest the target goes in (as `encircle`'s catcher does)
 //!   while the other two stand where they are and keep clear of it: no formation at all, only
@@ -53,20 +55,22 @@ const OBSTACLE_GAP: f64 = 0.12;
 /// A scripted team.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Policy {
+    Still,
     Greedy,
     Encircle,
     Nearest,
 }
 
 impl Policy {
-    /// Parses `greedy`, `encircle` or `nearest`.
+    /// Parses `still`, `greedy`, `encircle` or `nearest`.
     pub fn parse(name: &str) -> Result<Policy> {
         match name {
+            "still" => Ok(Policy::Still),
             "greedy" => Ok(Policy::Greedy),
             "encircle" => Ok(Policy::Encircle),
             "nearest" => Ok(Policy::Nearest),
             other => Err(Error::Input(format!(
-                "--policy = {other} is not one of greedy, encircle, nearest"
+                "--policy = {other} is not one of still, greedy, encircle, nearest"
             ))),
         }
     }
@@ -75,6 +79,7 @@ impl Policy {
     pub fn goals(self, sc: &Scenario) -> (Vec<DVec2>, Option<usize>) {
         let n = sc.world.target_index();
         match self {
+            Policy::Still => (sc.world.chasers().iter().map(|m| m.pos).collect(), None),
             Policy::Greedy => (vec![sc.world.target().pos; n], None),
             Policy::Encircle => encircle_goals(sc),
             Policy::Nearest => {
@@ -97,6 +102,10 @@ impl Policy {
     /// Every chaser's action for the scenario's current state.
     pub fn actions(self, sc: &Scenario) -> Vec<[f64; 2]> {
         let (goals, catcher) = self.goals(sc);
+        if self == Policy::Still {
+            // No turn, full brake: eq. 4's speed clamp holds it at 0.
+            return vec![[0.0, -1.0]; goals.len()];
+        }
         (0..goals.len())
             .map(|i| {
                 let p = sc.world.movers[i].pos;

@@ -206,6 +206,7 @@ impl Trainer {
         if let Some(cfg) = self.pending_cfg.take() {
             self.apply_config(cfg);
         }
+        self.sc.contain_slack = self.contain_slack();
         self.sc.reset(&mut self.rng);
         self.last = None;
         observe(&self.sc, &mut self.obs);
@@ -366,6 +367,18 @@ impl Trainer {
         match self.cfg.train.penalty_ramp {
             0 => 1.0,
             ramp => (self.episode as f64 / ramp as f64).min(1.0),
+        }
+    }
+
+    /// The tolerance `train.success_ramp` adds to eq. 15's distance in this episode: touch's
+    /// `R_i + R_t` in the first, shrinking linearly to the paper's `R_i - R_t` at the ramp's end.
+    fn contain_slack(&self) -> f64 {
+        match self.cfg.train.success_ramp {
+            0 => 0.0,
+            ramp => {
+                let left = (1.0 - self.episode as f64 / ramp as f64).max(0.0);
+                2.0 * self.cfg.world.target.radius * left
+            }
         }
     }
 

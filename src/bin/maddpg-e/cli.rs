@@ -93,8 +93,9 @@ enum Command {
     Eval {
         #[arg(long, required_unless_present = "policy", conflicts_with = "policy")]
         model: Option<PathBuf>,
-        /// A scripted team instead of a model: greedy (straight at the target), encircle, or nearest
-        /// (the nearest chaser goes in, the others stand).
+        /// A scripted team instead of a model: still (every chaser brakes and stands), greedy
+        /// (straight at the target), encircle, or nearest (the nearest chaser goes in, the
+        /// others stand).
         #[arg(long)]
         policy: Option<String>,
         /// With --policy: the preset whose task is played (paper or browser).

@@ -602,6 +602,71 @@ impl Default for EmotionConfig {
     }
 }
 
+/// Changes to a config gathered from JSON texts and `key.path=value` assignments, later ones
+/// over earlier ones, and made at once by [`Config::apply`] (the command line's `--config`,
+/// flags and `--set`s).
+///
+/// ```
+/// use maddpg_e::config::{Config, ConfigPatch};
+/// let mut p = ConfigPatch::default();
+/// // In this order each change alone would be refused (a ramp longer than the run).
+/// p.set("train.penalty_ramp=200").unwrap();
+/// p.set("train.episodes=300").unwrap();
+/// let base = Config::default().set("train.episodes=100").unwrap();
+/// let c = base.apply(&p).unwrap();
+/// assert_eq!((c.train.episodes, c.train.penalty_ramp), (300, 200));
+/// ```
+#[derive(Clone, Debug, Default)]
+pub struct ConfigPatch(serde_json::Value);
+
+impl ConfigPatch {
+    /// Adds the fields named in `text` (JSON); refused if it is not JSON, with serde's words.
+    pub fn json(&mut self, text: &str) -> Result<()> {
+        let mut patch: serde_json::Value = from_json_with_path(text, Error::Config)?;
+        // A field's former name merges as the field (see `IcmConfig::fast`).
+        if let Some(icm) = patch
+            .pointer_mut("/train/icm")
+            .and_then(|v| v.as_object_mut())
+        {
+            if let Some(v) = icm.remove("fast_bonus") {
+                icm.entry("fast").or_insert(v);
+            }
+        }
+        self.add(patch);
+        Ok(())
+    }
+
+    /// Adds one `key.path=value` assignment (see [`Config::set`]).
+    pub fn set(&mut self, assignment: &str) -> Result<()> {
+        let (path, value) = assignment
+            .split_once('=')
+            .ok_or_else(|| Error::Config(format!("--set {assignment}: expected key.path=value")))?;
+        let path = path.trim();
+        if path.is_empty() || path.split('.').any(|k| k.is_empty()) {
+            return Err(Error::Config(format!(
+                "--set {assignment}: `{path}` is not a field path like task.criterion"
+            )));
+        }
+        let value: serde_json::Value = serde_json::from_str(value.trim())
+            .unwrap_or_else(|_| serde_json::Value::String(value.trim().to_string()));
+        let mut patch = value;
+        for key in path.rsplit('.') {
+            patch =
+                serde_json::Value::Object(serde_json::Map::from_iter([(key.to_string(), patch)]));
+        }
+        self.add(patch);
+        Ok(())
+    }
+
+    fn add(&mut self, patch: serde_json::Value) {
+        if self.0.is_null() {
+            self.0 = patch;
+        } else {
+            merge(&mut self.0, patch);
+        }
+    }
+}
+
 /// Deep-merges `patch` into `base`: objects field by field, anything else replaced.
 fn merge(base: &mut serde_json::Value, patch: serde_json::Value) {
     match (base, patch) {
@@ -738,21 +803,9 @@ impl Config {
     /// This config with the fields named in `text` (JSON) replaced, then validated. Unknown
     /// fields and wrong types are refused with their path.
     pub fn merge_json(&self, text: &str) -> Result<Config> {
-        let mut patch: serde_json::Value = from_json_with_path(text, Error::Config)?;
-        // A field's former name merges as the field (see `IcmConfig::fast`).
-        if let Some(icm) = patch
-            .pointer_mut("/train/icm")
-            .and_then(|v| v.as_object_mut())
-        {
-            if let Some(v) = icm.remove("fast_bonus") {
-                icm.entry("fast").or_insert(v);
-            }
-        }
-        let mut base = serde_json::to_value(self).expect("a config serialises");
-        merge(&mut base, patch);
-        let cfg: Config = from_json_with_path(&base.to_string(), Error::Config)?;
-        cfg.validate()?;
-        Ok(cfg)
+        let mut patch = ConfigPatch::default();
+        patch.json(text)?;
+        self.apply(&patch)
     }
 
     /// This config with one field replaced, from a command line's `key.path=value`
@@ -769,23 +822,21 @@ impl Config {
     /// assert!(err.contains("emotion.k = 2 is outside [0, 1]"), "{err}");
     /// ```
     pub fn set(&self, assignment: &str) -> Result<Config> {
-        let (path, value) = assignment
-            .split_once('=')
-            .ok_or_else(|| Error::Config(format!("--set {assignment}: expected key.path=value")))?;
-        let path = path.trim();
-        if path.is_empty() || path.split('.').any(|k| k.is_empty()) {
-            return Err(Error::Config(format!(
-                "--set {assignment}: `{path}` is not a field path like task.criterion"
-            )));
+        let mut patch = ConfigPatch::default();
+        patch.set(assignment)?;
+        self.apply(&patch)
+    }
+
+    /// This config with every change of `patch` made, validated once at the end: fields that
+    /// bound each other (`train.episodes` and `train.penalty_ramp`) may come in any order.
+    pub fn apply(&self, patch: &ConfigPatch) -> Result<Config> {
+        let mut base = serde_json::to_value(self).expect("a config serialises");
+        if !patch.0.is_null() {
+            merge(&mut base, patch.0.clone());
         }
-        let value: serde_json::Value = serde_json::from_str(value.trim())
-            .unwrap_or_else(|_| serde_json::Value::String(value.trim().to_string()));
-        let mut patch = value;
-        for key in path.rsplit('.') {
-            patch =
-                serde_json::Value::Object(serde_json::Map::from_iter([(key.to_string(), patch)]));
-        }
-        self.merge_json(&patch.to_string())
+        let cfg: Config = from_json_with_path(&base.to_string(), Error::Config)?;
+        cfg.validate()?;
+        Ok(cfg)
     }
 
     /// The config as pretty JSON, every field written out.

@@ -145,3 +145,41 @@ fn bad_flags_configs_and_folders_are_one_line_errors() {
     );
     let _ = std::fs::remove_dir_all(&out);
 }
+
+#[test]
+fn a_runs_config_json_reruns_it_without_repeating_its_flags() {
+    // The seed, the algorithm and the start come from --config when their flags are left out
+    // (they used to fall back to 1, maddpg-e and fixed1 over the file's).
+    let base = tmp("rerun");
+    std::fs::create_dir_all(&base).unwrap();
+    let cfg = base.join("quick.json");
+    std::fs::write(&cfg, QUICK).unwrap();
+    let (a, b) = (base.join("a"), base.join("b"));
+    let out = train(&a, "7", &cfg);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let out = Command::new(BIN)
+        .args(["train", "--config"])
+        .arg(a.join("config.json"))
+        .arg("--out")
+        .arg(&b)
+        .env("RAYON_NUM_THREADS", "1")
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let read = |d: &Path, f: &str| std::fs::read(d.join(f)).unwrap();
+    assert_eq!(read(&a, "config.json"), read(&b, "config.json"));
+    assert_eq!(read(&a, "episodes.csv"), read(&b, "episodes.csv"));
+    let text = String::from_utf8(read(&b, "episodes.csv")).unwrap();
+    let row = text.lines().nth(1).unwrap();
+    // episode, algorithm, experiment, seed
+    assert!(row.starts_with("1,maddpg-e,random,7,"), "{row}");
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use maddpg_e::config::{Algorithm, Config, Criterion, Start};
+use maddpg_e::config::{Algorithm, Config, ConfigPatch, Criterion, Start};
 use maddpg_e::trainer::Trainer;
 use maddpg_e::Error;
 
@@ -34,14 +34,16 @@ enum Command {
     /// Train one algorithm on one experiment; writes episodes.csv, config.json, checkpoints,
     /// then model.safetensors, curve.csv and summary.json.
     Train {
-        /// maddpg, maddpg-icm or maddpg-e.
-        #[arg(long, default_value = "maddpg-e")]
-        algo: String,
-        /// fixed1, fixed2 or random (the paper's experiments 1 and 2).
-        #[arg(long, default_value = "fixed1")]
-        experiment: String,
-        #[arg(long, default_value_t = 1)]
-        seed: u64,
+        /// maddpg, maddpg-icm or maddpg-e [default: --config's, else maddpg-e].
+        #[arg(long)]
+        algo: Option<String>,
+        /// fixed1, fixed2 or random, the paper's experiments 1 and 2 [default: --config's,
+        /// else fixed1].
+        #[arg(long)]
+        experiment: Option<String>,
+        /// The run's seed [default: --config's, else 1].
+        #[arg(long)]
+        seed: Option<u64>,
         /// Output folder (created if missing; one that holds a run is refused).
         #[arg(long)]
         out: PathBuf,
@@ -178,29 +180,32 @@ struct ConfigArgs {
 }
 
 impl ConfigArgs {
-    /// The preset with `--experiment`'s start, then `--config`, `--episodes`, `--criterion`
-    /// and the `--set`s over it. The start comes first: whether a world's counts fit a start
-    /// (Table 3 places 3 chasers and 2 obstacles) is checked at every `--set`.
-    fn resolve(&self, experiment: &str) -> Result<Config, Error> {
-        let mut cfg = Config::preset(&self.preset)?;
-        cfg.task.start = Start::parse(experiment)?;
+    /// The preset with `--config` over it, then `flags` (each `key.path=value`, from the
+    /// command's own options), `--episodes`, `--criterion` and the `--set`s, later over earlier;
+    /// validated once, so that fields that bound each other may come in any order.
+    fn resolve(&self, flags: &[String]) -> Result<Config, Error> {
+        let cfg = Config::preset(&self.preset)?;
+        let mut patch = ConfigPatch::default();
         if let Some(path) = &self.config {
             let text = std::fs::read_to_string(path).map_err(|e| {
                 Error::Input(format!("cannot read --config {}: {e}", path.display()))
             })?;
-            cfg = cfg.merge_json(&text)?;
+            patch.json(&text)?;
+        }
+        for f in flags {
+            patch.set(f)?;
         }
         if let Some(n) = self.episodes {
-            cfg.train.episodes = n;
+            patch.set(&format!("train.episodes={n}"))?;
         }
         if let Some(c) = &self.criterion {
-            cfg.task.criterion = parse_criterion(c)?;
+            parse_criterion(c)?;
+            patch.set(&format!("task.criterion={c}"))?;
         }
         for s in &self.sets {
-            cfg = cfg.set(s)?;
+            patch.set(s)?;
         }
-        cfg.validate()?;
-        Ok(cfg)
+        cfg.apply(&patch)
     }
 }
 
@@ -277,11 +282,20 @@ fn run(cmd: Command) -> Result<i32, Error> {
             force,
             config,
         } => {
-            let mut cfg = config.resolve(&experiment)?;
-            cfg.train.algorithm = Algorithm::parse(&algo)?;
-            cfg.task.start = Start::parse(&experiment)?;
-            cfg.train.seed = seed;
-            cfg.validate()?;
+            // A run's own config.json reruns it: what the flags leave out comes from --config.
+            let mut flags = Vec::new();
+            if let Some(a) = &algo {
+                Algorithm::parse(a)?;
+                flags.push(format!("train.algorithm={a}"));
+            }
+            if let Some(e) = &experiment {
+                Start::parse(e)?;
+                flags.push(format!("task.start={e}"));
+            }
+            if let Some(k) = seed {
+                flags.push(format!("train.seed={k}"));
+            }
+            let cfg = config.resolve(&flags)?;
             let existing = match (resume, force) {
                 (true, _) => Existing::Resume,
                 (_, true) => Existing::Replace,
@@ -317,7 +331,8 @@ fn run(cmd: Command) -> Result<i32, Error> {
                 return compare::run_local(&req, &dir, jobs, Existing::Resume);
             }
             let out = out.expect("clap requires --out here");
-            let cfg = config.resolve(&experiment)?;
+            Start::parse(&experiment)?;
+            let cfg = config.resolve(&[format!("task.start={experiment}")])?;
             let req = Request {
                 experiment,
                 episodes: cfg.train.episodes,

@@ -166,6 +166,13 @@ pub struct TrainConfig {
     pub noise_end: f64,
     /// Fraction of the episodes over which sigma decays linearly; SPEC 4: 0.6.
     pub noise_decay: f64,
+    /// Exploration noise correlated in time: the chasers' noise follows the AR(1) process
+    /// `n_t = rho n_{t-1} + sqrt(1 - rho^2) sigma eps_t` within an episode (a discrete
+    /// Ornstein-Uhlenbeck process, DDPG's own exploration; Lillicrap et al. 2015), drawn afresh
+    /// as `sigma eps` at each episode's first step, so that its spread stays sigma while a
+    /// push (braking, a turn) lasts about `1 / (1 - rho)` steps. 0 (both presets) is SPEC 4's
+    /// independent Gaussian noise.
+    pub noise_corr: f64,
     /// The CLI writes a resumable snapshot every this many episodes. 1,000: about 20-45 s of a
     /// `paper` run and 5-30 s of a `browser` run here, so an interruption loses under a minute.
     /// It changes nothing in the results.
@@ -229,6 +236,7 @@ impl Default for TrainConfig {
             noise_start: 0.3,
             noise_end: 0.05,
             noise_decay: 0.6,
+            noise_corr: 0.0,
             checkpoint_every: 1_000,
             engine: Engine::Fast,
             twin_critics: false,
@@ -983,6 +991,7 @@ impl Config {
         c.range("train.noise_start", t.noise_start, 0.0, 10.0, false);
         c.range("train.noise_end", t.noise_end, 0.0, 10.0, false);
         c.range("train.noise_decay", t.noise_decay, 0.0, 1.0, false);
+        c.range("train.noise_corr", t.noise_corr, 0.0, 0.999, false);
         c.count("train.checkpoint_every", t.checkpoint_every, 1, 10_000_000);
         c.range("train.target_noise", t.target_noise, 0.0, 10.0, false);
         c.range(

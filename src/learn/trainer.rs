@@ -79,6 +79,8 @@ pub struct Trainer {
     obs: Vec<f32>,
     pending: Vec<Pending>,
     sums: EpisodeSums,
+    /// The chasers' exploration noise of the last step (`train.noise_corr`).
+    noise: Vec<f64>,
     /// Episodes finished.
     episode: usize,
     total_steps: usize,
@@ -129,6 +131,7 @@ impl Trainer {
             obs: vec![0.0; team.chasers * obs_dim(team)],
             pending: Vec::new(),
             sums: EpisodeSums::default(),
+            noise: Vec::new(),
             episode: 0,
             total_steps: 0,
             updates: 0,
@@ -263,8 +266,21 @@ impl Trainer {
         } else {
             self.agents.act(&self.obs)?
         };
-        for a in &mut act {
-            *a = (*a as f64 + self.sums.sigma * self.rng.normal()).clamp(-1.0, 1.0) as f32;
+        let rho = self.cfg.train.noise_corr;
+        if rho == 0.0 {
+            for a in &mut act {
+                *a = (*a as f64 + self.sums.sigma * self.rng.normal()).clamp(-1.0, 1.0) as f32;
+            }
+        } else {
+            // train.noise_corr: AR(1) noise with spread sigma, fresh at the episode's first step.
+            let fresh = self.sc.t == 0;
+            self.noise.resize(act.len(), 0.0);
+            let keep = (1.0 - rho * rho).sqrt();
+            for (a, n) in act.iter_mut().zip(&mut self.noise) {
+                let e = self.sums.sigma * self.rng.normal();
+                *n = if fresh { e } else { rho * *n + keep * e };
+                *a = (*a as f64 + *n).clamp(-1.0, 1.0) as f32;
+            }
         }
         let actions = action_pairs(&act);
         // The learned target acts like a chaser: its actor plus the same noise, clipped.

@@ -630,16 +630,7 @@ pub struct ConfigPatch(serde_json::Value);
 impl ConfigPatch {
     /// Adds the fields named in `text` (JSON); refused if it is not JSON, with serde's words.
     pub fn json(&mut self, text: &str) -> Result<()> {
-        let mut patch: serde_json::Value = from_json_with_path(text, Error::Config)?;
-        // A field's former name merges as the field (see `IcmConfig::fast`).
-        if let Some(icm) = patch
-            .pointer_mut("/train/icm")
-            .and_then(|v| v.as_object_mut())
-        {
-            if let Some(v) = icm.remove("fast_bonus") {
-                icm.entry("fast").or_insert(v);
-            }
-        }
+        let patch: serde_json::Value = from_json_with_path(text, Error::Config)?;
         self.add(patch);
         Ok(())
     }
@@ -666,7 +657,16 @@ impl ConfigPatch {
         Ok(())
     }
 
-    fn add(&mut self, patch: serde_json::Value) {
+    fn add(&mut self, mut patch: serde_json::Value) {
+        // A field's former name merges as the field (see `IcmConfig::fast`).
+        if let Some(icm) = patch
+            .pointer_mut("/train/icm")
+            .and_then(|v| v.as_object_mut())
+        {
+            if let Some(v) = icm.remove("fast_bonus") {
+                icm.entry("fast").or_insert(v);
+            }
+        }
         if self.0.is_null() {
             self.0 = patch;
         } else {

@@ -33,20 +33,31 @@ fn tmp(name: &str) -> std::path::PathBuf {
     d
 }
 
-#[test]
-fn same_seed_same_csv_byte_for_byte_and_eval_reads_the_model() {
-    let base = tmp("det");
+/// A fresh folder `name` holding `quick.json` (QUICK); returns both paths.
+fn quick_folder(name: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+    let base = tmp(name);
     std::fs::create_dir_all(&base).unwrap();
     let cfg = base.join("quick.json");
     std::fs::write(&cfg, QUICK).unwrap();
+    (base, cfg)
+}
+
+/// `out`, once it is known to have succeeded (its stderr otherwise).
+fn succeeded(out: std::process::Output) -> std::process::Output {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    out
+}
+
+#[test]
+fn same_seed_same_csv_byte_for_byte_and_eval_reads_the_model() {
+    let (base, cfg) = quick_folder("det");
     let (a, b, c) = (base.join("a"), base.join("b"), base.join("c"));
     for (dir, seed) in [(&a, "7"), (&b, "7"), (&c, "8")] {
-        let out = train(dir, seed, &cfg);
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        succeeded(train(dir, seed, &cfg));
     }
     let csv = |d: &Path| std::fs::read(d.join("episodes.csv")).unwrap();
     assert_eq!(csv(&a), csv(&b));
@@ -78,11 +89,7 @@ fn same_seed_same_csv_byte_for_byte_and_eval_reads_the_model() {
         .arg(a.join("model.safetensors"))
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    let out = succeeded(out);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let rate = v["success_rate"].as_f64().unwrap();
     assert!((0.0..=1.0).contains(&rate));
@@ -150,29 +157,18 @@ fn bad_flags_configs_and_folders_are_one_line_errors() {
 fn a_runs_config_json_reruns_it_without_repeating_its_flags() {
     // The seed, the algorithm and the start come from --config when their flags are left out
     // (they used to fall back to 1, maddpg-e and fixed1 over the file's).
-    let base = tmp("rerun");
-    std::fs::create_dir_all(&base).unwrap();
-    let cfg = base.join("quick.json");
-    std::fs::write(&cfg, QUICK).unwrap();
+    let (base, cfg) = quick_folder("rerun");
     let (a, b) = (base.join("a"), base.join("b"));
-    let out = train(&a, "7", &cfg);
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let out = Command::new(BIN)
-        .args(["train", "--config"])
-        .arg(a.join("config.json"))
-        .arg("--out")
-        .arg(&b)
-        .env("RAYON_NUM_THREADS", "1")
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
+    succeeded(train(&a, "7", &cfg));
+    succeeded(
+        Command::new(BIN)
+            .args(["train", "--config"])
+            .arg(a.join("config.json"))
+            .arg("--out")
+            .arg(&b)
+            .env("RAYON_NUM_THREADS", "1")
+            .output()
+            .unwrap(),
     );
     let read = |d: &Path, f: &str| std::fs::read(d.join(f)).unwrap();
     assert_eq!(read(&a, "config.json"), read(&b, "config.json"));

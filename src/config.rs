@@ -173,6 +173,12 @@ pub struct TrainConfig {
     /// push (braking, a turn) lasts about `1 / (1 - rho)` steps. 0 (both presets) is SPEC 4's
     /// independent Gaussian noise.
     pub noise_corr: f64,
+    /// n-step returns (Sutton 1988; as in D4PG, Barth-Maron et al. 2018): each stored
+    /// transition carries `sum_{k<n} gamma^k R(t+k)` and bootstraps from `gamma^n Q'` n steps
+    /// on (fewer where the episode ends first), so that a success reaches the critics' targets
+    /// n steps back in one update. It ignores that the later steps' noise was not the actor's
+    /// (no off-policy correction, as in D4PG). 1 (both presets) is SPEC 4's one-step target.
+    pub n_step: usize,
     /// The CLI writes a resumable snapshot every this many episodes. 1,000: about 20-45 s of a
     /// `paper` run and 5-30 s of a `browser` run here, so an interruption loses under a minute.
     /// It changes nothing in the results.
@@ -237,6 +243,7 @@ impl Default for TrainConfig {
             noise_end: 0.05,
             noise_decay: 0.6,
             noise_corr: 0.0,
+            n_step: 1,
             checkpoint_every: 1_000,
             engine: Engine::Fast,
             twin_critics: false,
@@ -992,6 +999,7 @@ impl Config {
         c.range("train.noise_end", t.noise_end, 0.0, 10.0, false);
         c.range("train.noise_decay", t.noise_decay, 0.0, 1.0, false);
         c.range("train.noise_corr", t.noise_corr, 0.0, 0.999, false);
+        c.count("train.n_step", t.n_step, 1, self.task.episode_len);
         c.count("train.checkpoint_every", t.checkpoint_every, 1, 10_000_000);
         c.range("train.target_noise", t.target_noise, 0.0, 10.0, false);
         c.range(

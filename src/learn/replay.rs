@@ -1,7 +1,10 @@
 //! The replay buffer: one flat `f32` ring of joint transitions, sampled with the trainer's RNG.
 //!
 //! A record is `obs [N * OBS] | act [N * 2] | rew [N] | next_obs [N * OBS] | terminated [1]`
-//! for `N` chasers with observations of `OBS` floats ([`crate::obs::obs_dim`]).
+//! for `N` chasers with observations of `OBS` floats ([`crate::obs::obs_dim`]). `terminated` is
+//! 1.0 or 0.0, except for an m-step return (`train.n_step`), where it is
+//! `1 - gamma^(m-1) (1 - terminated)`: the update's `gamma (1 - terminated) Q'` is then the
+//! `gamma^m (1 - terminated) Q'` of that return, with no field added.
 //! No tensor is made per transition: a sample gathers rows into one contiguous [`Batch`], which
 //! becomes a handful of tensors per update. Memory grows with use up to the capacity.
 //!
@@ -139,6 +142,11 @@ impl Replay {
 
     /// Stores `t`, overwriting the oldest transition once full.
     pub fn push(&mut self, t: &Transition) {
+        self.push_masked(t, t.terminated as u8 as f32);
+    }
+
+    /// Stores `t` with `mask` in its `terminated` slot (an m-step return's; see the module).
+    pub fn push_masked(&mut self, t: &Transition, mask: f32) {
         let (n, obs_all, act_all, len) = (self.chasers, self.obs_all, self.act_all, self.rec);
         debug_assert_eq!(t.obs.len(), obs_all);
         debug_assert_eq!(t.act.len(), act_all);
@@ -156,7 +164,7 @@ impl Replay {
         a.copy_from_slice(t.act);
         r.copy_from_slice(t.rew);
         no.copy_from_slice(t.next_obs);
-        d[0] = t.terminated as u8 as f32;
+        d[0] = mask;
         self.next = (self.next + 1) % self.capacity;
         self.len = (self.len + 1).min(self.capacity);
     }

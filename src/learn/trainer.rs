@@ -41,6 +41,8 @@ struct Pending {
     next: Vec<f32>,
     ext: Vec<f64>,
     env: Vec<f64>,
+    /// The intrinsic reward when it is known at the step (all but eq. 13 under `relabel`).
+    intrinsic: Option<Vec<f64>>,
     terminated: bool,
 }
 
@@ -327,32 +329,25 @@ impl Trainer {
             (ext, env)
         };
 
-        match self.cfg.train.algorithm {
-            Algorithm::MaddpgE if self.cfg.emotion.timing == Timing::Relabel => {
-                // C_m is known only when the episode ends: keep the transition aside.
-                self.pending.push(Pending {
-                    obs: self.obs.clone(),
-                    act: act.clone(),
-                    next: next.clone(),
-                    ext,
-                    env,
-                    terminated: out.terminated,
-                });
+        let relabel = self.cfg.train.algorithm == Algorithm::MaddpgE
+            && self.cfg.emotion.timing == Timing::Relabel;
+        // Everything but eq. 13 under `relabel` (whose C_m waits for the episode's end).
+        let intrinsic: Option<Vec<f64>> = match self.cfg.train.algorithm {
+            Algorithm::MaddpgE if relabel => None,
+            // eq. 13 with C_{m-1} (causal timing)
+            Algorithm::MaddpgE => Some(env.iter().map(|e| self.sums.causal_c * e).collect()),
+            Algorithm::MaddpgIcm => {
+                let icm = self.icm.as_ref().expect("maddpg-icm has its module");
+                let b = icm.bonus(&self.obs, &act, &next)?;
+                let b: Vec<f64> = b.iter().map(|&x| x as f64).collect();
+                self.sums.bonus += mean(&b);
+                Some(b)
             }
-            alg => {
-                let intrinsic: Vec<f64> = match alg {
-                    // eq. 13 with C_{m-1} (causal timing)
-                    Algorithm::MaddpgE => env.iter().map(|e| self.sums.causal_c * e).collect(),
-                    Algorithm::MaddpgIcm => {
-                        let icm = self.icm.as_ref().expect("maddpg-icm has its module");
-                        let b = icm.bonus(&self.obs, &act, &next)?;
-                        b.iter().map(|&x| x as f64).collect()
-                    }
-                    Algorithm::Maddpg => vec![0.0; n],
-                };
-                if alg == Algorithm::MaddpgIcm {
-                    self.sums.bonus += mean(&intrinsic);
-                }
+            Algorithm::Maddpg => Some(vec![0.0; n]),
+        };
+        match intrinsic {
+            // Stored now: one-step returns whose reward is known.
+            Some(intrinsic) if self.cfg.train.n_step == 1 => {
                 let rew = self.critic_rewards(&ext, &intrinsic);
                 self.replay.push(&Transition {
                     obs: &self.obs,
@@ -362,6 +357,17 @@ impl Trainer {
                     terminated: out.terminated,
                 });
             }
+            // Kept aside to the episode's end: C_m is known only then, and an n-step return
+            // needs the steps after it.
+            intrinsic => self.pending.push(Pending {
+                obs: self.obs.clone(),
+                act: act.clone(),
+                next: next.clone(),
+                ext,
+                env,
+                intrinsic,
+                terminated: out.terminated,
+            }),
         }
 
         // openai/maddpg: one round every `update_every` steps once the buffer holds enough.
@@ -383,6 +389,45 @@ impl Trainer {
         match self.cfg.train.penalty_ramp {
             0 => 1.0,
             ramp => (self.episode as f64 / ramp as f64).min(1.0),
+        }
+    }
+
+    /// Stores the episode's held transitions, each with the critics' rewards `rews[t]`: as they
+    /// are for `train.n_step = 1`, else as m-step returns, `sum_{k<m} gamma^k r_{t+k}` with
+    /// the observation m steps on, where m = n or the steps left in the episode; the
+    /// `terminated` slot carries the bootstrap's `gamma^(m-1)` (see `src/replay.rs`).
+    fn store_returns(&mut self, pending: &[Pending], rews: &[Vec<f32>]) {
+        let n = self.cfg.train.n_step;
+        let gamma = self.cfg.train.gamma;
+        for t in 0..pending.len() {
+            let m = n.min(pending.len() - t);
+            let last = &pending[t + m - 1];
+            let (rew, mask) = if m == 1 {
+                (rews[t].clone(), last.terminated as u8 as f32)
+            } else {
+                let mut sum = vec![0.0f64; rews[t].len()];
+                let mut g = 1.0;
+                for r in &rews[t..t + m] {
+                    for (s, &x) in sum.iter_mut().zip(r) {
+                        *s += g * x as f64;
+                    }
+                    g *= gamma;
+                }
+                let live = if last.terminated { 0.0 } else { 1.0 };
+                let mask = 1.0 - gamma.powi(m as i32 - 1) * live;
+                (sum.iter().map(|&x| x as f32).collect(), mask as f32)
+            };
+            let p = &pending[t];
+            self.replay.push_masked(
+                &Transition {
+                    obs: &p.obs,
+                    act: &p.act,
+                    rew: &rew,
+                    next_obs: &last.next,
+                    terminated: last.terminated,
+                },
+                mask,
+            );
         }
     }
 
@@ -436,17 +481,18 @@ impl Trainer {
             (Algorithm::MaddpgE, Timing::Causal) => self.sums.causal_c,
             _ => 0.0,
         };
-        for p in std::mem::take(&mut self.pending) {
-            let intrinsic: Vec<f64> = p.env.iter().map(|e| coef * e).collect();
-            let rew = self.critic_rewards(&p.ext, &intrinsic);
-            self.replay.push(&Transition {
-                obs: &p.obs,
-                act: &p.act,
-                rew: &rew,
-                next_obs: &p.next,
-                terminated: p.terminated,
-            });
-        }
+        let pending = std::mem::take(&mut self.pending);
+        let rews: Vec<Vec<f32>> = pending
+            .iter()
+            .map(|p| match &p.intrinsic {
+                Some(i) => self.critic_rewards(&p.ext, i),
+                None => {
+                    let intrinsic: Vec<f64> = p.env.iter().map(|e| coef * e).collect();
+                    self.critic_rewards(&p.ext, &intrinsic)
+                }
+            })
+            .collect();
+        self.store_returns(&pending, &rews);
         let s = &self.sums;
         let steps = self.sc.tally.steps.max(1);
         let intrinsic_total = match alg {

@@ -10,36 +10,33 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
+mod common;
+
 use glam::DVec2;
-use maddpg_e::config::{Algorithm, Config, Criterion, Start, TargetBehaviour};
+use maddpg_e::config::{Config, Criterion, Start, TargetBehaviour};
 use maddpg_e::rng::Rng;
 use maddpg_e::scenario::{Scenario, StartState};
 use maddpg_e::trainer::Trainer;
 
 /// Four short episodes of MADDPG on random starts, before any update.
 fn run(ramp: usize) -> (Vec<(f64, usize, usize)>, Vec<f32>) {
-    let mut cfg = Config::preset("browser").unwrap();
-    cfg.train.algorithm = Algorithm::Maddpg;
-    cfg.train.episodes = 4;
-    cfg.train.learning_starts = 10_000;
+    let mut cfg = common::frozen_config(4, 5);
     cfg.train.penalty_ramp = ramp;
-    cfg.train.seed = 5;
-    cfg.task.start = Start::Random;
     cfg.task.target = TargetBehaviour::Static;
     let mut t = Trainer::new(cfg).unwrap();
+    let mut rows = Vec::new();
     while !t.finished() {
         t.run_episode().unwrap();
+        rows.extend(
+            t.take_rows()
+                .iter()
+                .map(|r| (r.return_ext, r.collisions, r.steps)),
+        );
     }
-    let rows = t
-        .take_rows()
-        .iter()
-        .map(|r| (r.return_ext, r.collisions, r.steps))
-        .collect();
-    let parts = t.snapshot_parts().unwrap();
-    let (data, len) = parts.replay;
+    let (_, records) = common::run_to_end(&mut t);
     // A record: obs [3 * 18] | act [3 * 2] | rew [3] | next_obs | terminated; the team reward
     // is the same for the three critics.
-    let rew = data.chunks_exact(len).map(|r| r[3 * 18 + 6]).collect();
+    let rew = records.iter().map(|r| r[3 * 18 + 6]).collect();
     (rows, rew)
 }
 

@@ -7,32 +7,23 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use maddpg_e::config::{Algorithm, Config, Start};
+mod common;
+
+use maddpg_e::config::Config;
 use maddpg_e::trainer::Trainer;
 
 const SIGMA: f64 = 0.2;
 
 /// The noise of every chaser's two action entries, episode by episode, step by step.
 fn noise(rho: f64) -> Vec<Vec<[f64; 6]>> {
-    let mut cfg = Config::preset("browser").unwrap();
-    cfg.train.algorithm = Algorithm::Maddpg;
-    cfg.train.episodes = 40;
-    cfg.train.learning_starts = 1_000_000;
-    cfg.train.replay_capacity = 1_000_000;
+    let mut cfg = common::frozen_config(40, 1);
     cfg.train.noise_start = SIGMA;
     cfg.train.noise_end = SIGMA;
     cfg.train.noise_corr = rho;
-    cfg.task.start = Start::Random;
     let mut t = Trainer::new(cfg).unwrap();
-    let mut episodes = Vec::new();
-    while !t.finished() {
-        t.run_episode().unwrap();
-        episodes.push(t.take_rows()[0].steps);
-    }
-    let parts = t.snapshot_parts().unwrap();
-    let (data, len) = parts.replay;
+    let (episodes, records) = common::run_to_end(&mut t);
     // A record: obs [3 * 18] | act [3 * 2] | rew [3] | next_obs | terminated.
-    let mut all = data.chunks_exact(len).map(|r| {
+    let mut all = records.iter().map(|r| {
         let own = t.agents.act(&r[..54]).unwrap();
         std::array::from_fn(|k| (r[54 + k] - own[k]) as f64)
     });

@@ -6,38 +6,24 @@
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
-use maddpg_e::config::{Algorithm, Config, Criterion, Start, TargetBehaviour};
+mod common;
+
+use maddpg_e::config::{Algorithm, Config, Criterion, TargetBehaviour};
 use maddpg_e::trainer::Trainer;
 
-const OBS: usize = 3 * 18;
+use common::OBS;
 const ACT: usize = 3 * 2;
 
 /// The replay's records and the episodes' lengths of a short run that never updates.
 fn run(alg: Algorithm, n: usize) -> (Vec<Vec<f32>>, Vec<usize>, f64) {
-    let mut cfg = Config::preset("browser").unwrap();
+    let mut cfg = common::frozen_config(40, 2);
     cfg.train.algorithm = alg;
-    cfg.train.episodes = 40;
-    cfg.train.learning_starts = 1_000_000;
-    cfg.train.replay_capacity = 1_000_000;
     cfg.train.n_step = n;
-    cfg.train.seed = 2;
-    cfg.task.start = Start::Random;
     cfg.task.target = TargetBehaviour::Static;
     cfg.task.criterion = Criterion::Touch;
     let gamma = cfg.train.gamma;
-    let mut t = Trainer::new(cfg).unwrap();
-    let mut steps = Vec::new();
-    while !t.finished() {
-        t.run_episode().unwrap();
-        steps.push(t.take_rows()[0].steps);
-    }
-    let parts = t.snapshot_parts().unwrap();
-    let (data, len) = parts.replay;
-    (
-        data.chunks_exact(len).map(|r| r.to_vec()).collect(),
-        steps,
-        gamma,
-    )
+    let (steps, records) = common::run_to_end(&mut Trainer::new(cfg).unwrap());
+    (records, steps, gamma)
 }
 
 #[test]

@@ -4,10 +4,12 @@ use maddpg_e::replay::{Batch, Replay, Transition};
 use maddpg_e::rng::Rng;
 
 /// A joint observation: three chasers of 18 values.
+#[allow(dead_code)] // each test crate uses some of these helpers
 pub const OBS: usize = 3 * 18;
 
 /// `size` seeded random transitions (observations, actions and rewards uniform in [-1, 1]),
 /// every `terminal_every`-th one terminal, drawn back as a batch.
+#[allow(dead_code)]
 pub fn random_batch(size: usize, seed: u64, terminal_every: usize) -> Batch {
     let mut rng = Rng::new(seed);
     let mut rb = Replay::new(size, maddpg_e::world::Team::default());
@@ -26,4 +28,31 @@ pub fn random_batch(size: usize, seed: u64, terminal_every: usize) -> Batch {
         });
     }
     rb.sample(size, &mut rng)
+}
+
+/// The `browser` preset's MADDPG on random starts for `episodes` episodes that never update,
+/// so that two runs which differ in one option take the same steps.
+#[allow(dead_code)] // not every test crate runs a trainer
+pub fn frozen_config(episodes: usize, seed: u64) -> maddpg_e::config::Config {
+    let mut cfg = maddpg_e::config::Config::preset("browser").unwrap();
+    cfg.train.algorithm = maddpg_e::config::Algorithm::Maddpg;
+    cfg.train.episodes = episodes;
+    cfg.train.learning_starts = 1_000_000;
+    cfg.train.replay_capacity = 1_000_000;
+    cfg.train.seed = seed;
+    cfg.task.start = maddpg_e::config::Start::Random;
+    cfg
+}
+
+/// Runs `t` to its end: each episode's length, and the replay's records in the order stored.
+#[allow(dead_code)]
+pub fn run_to_end(t: &mut maddpg_e::trainer::Trainer) -> (Vec<usize>, Vec<Vec<f32>>) {
+    let mut steps = Vec::new();
+    while !t.finished() {
+        t.run_episode().unwrap();
+        steps.extend(t.take_rows().iter().map(|r| r.steps));
+    }
+    let parts = t.snapshot_parts().unwrap();
+    let (data, len) = parts.replay;
+    (steps, data.chunks_exact(len).map(|r| r.to_vec()).collect())
 }

@@ -6,6 +6,7 @@
 
 use glam::DVec2;
 use wasm_bindgen::prelude::*;
+use wasm_bindgen::JsCast;
 
 use crate::config::{Config, TargetBehaviour};
 use crate::emotion::Emotion;
@@ -40,7 +41,20 @@ pub fn resolve_config(preset: &str, overrides_json: &str) -> Result<String, JsEr
 /// `bench::KEYS`, plus `"target": "wasm"`); `scale` multiplies every workload.
 #[wasm_bindgen]
 pub fn bench_json(scale: f64) -> Result<String, JsError> {
-    let clock = || js_sys::Date::now() / 1000.0;
+    // `performance.now()` where there is one (pages, workers, Node): `Date.now()` counts whole
+    // milliseconds, and a small-scale run's 400 actions (about 1 ms) then measured 0.
+    let perf = js_sys::Reflect::get(&js_sys::global(), &JsValue::from_str("performance"))
+        .ok()
+        .filter(|p| p.is_object());
+    let now = perf.as_ref().and_then(|p| {
+        js_sys::Reflect::get(p, &JsValue::from_str("now"))
+            .ok()
+            .and_then(|f| f.dyn_into::<js_sys::Function>().ok())
+    });
+    let clock = move || match (&perf, &now) {
+        (Some(p), Some(f)) => f.call0(p).ok().and_then(|v| v.as_f64()).unwrap_or(0.0) / 1000.0,
+        _ => js_sys::Date::now() / 1000.0,
+    };
     let mut v = crate::experiments::bench::run(&clock, scale).map_err(js)?;
     v["target"] = serde_json::json!("wasm");
     Ok(v.to_string())

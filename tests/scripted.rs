@@ -159,6 +159,58 @@ fn a_still_team_stands_and_earns_its_distance_terms_by_hand() {
         ev.mean_return
     );
     assert!((want + 2.6926).abs() < 1e-4, "{want}");
+    // Term by term: all of it is the distance term.
+    let p = ev.mean_parts;
+    assert!((p.distance - want).abs() < 1e-9, "{p:?}");
+    assert_eq!(
+        (p.search, p.obstacle, p.crowd, p.bound),
+        (0.0, 0.0, 0.0, 0.0)
+    );
+}
+
+#[test]
+fn the_return_terms_add_up_and_r2_counts_the_obstacle_contacts() {
+    // The nearest team on random starts touches obstacles on the way in. Replay the same
+    // episodes here and count chaser-steps in obstacle contact from the world itself: r2's
+    // term must be -2 times that count per chaser and episode.
+    let mut cfg = Config::preset("browser").unwrap();
+    cfg.task.start = Start::Random;
+    let (episodes, seed) = (20, 3);
+    let ev = evaluate(&cfg, episodes, seed, false, |sc, _| {
+        Ok(Policy::Nearest.actions(sc))
+    })
+    .unwrap();
+    let mut rng = maddpg_e::rng::Rng::new(seed);
+    let mut sc = Scenario::new(&cfg);
+    let mut contacts = 0usize;
+    for _ in 0..episodes {
+        sc.reset(&mut rng);
+        loop {
+            let a = Policy::Nearest.actions(&sc);
+            let out = sc.step(&a, None, &mut rng);
+            contacts += sc.world.contacts.obstacle[..3]
+                .iter()
+                .filter(|&&c| c)
+                .count();
+            if out.terminated || out.truncated {
+                break;
+            }
+        }
+    }
+    assert!(
+        contacts > 0,
+        "these starts should bring a chaser against an obstacle"
+    );
+    let want = -2.0 * contacts as f64 / (3 * episodes) as f64;
+    let p = ev.mean_parts;
+    assert!((p.obstacle - want).abs() < 1e-9, "{} != {want}", p.obstacle);
+    let sum = p.distance + p.search + p.obstacle + p.crowd + p.bound;
+    assert!(
+        (sum - ev.mean_return).abs() < 1e-9,
+        "{sum} != {}",
+        ev.mean_return
+    );
+    assert!(p.search > 0.0, "the nearest team catches some: {p:?}");
 }
 
 #[test]

@@ -19,7 +19,7 @@ use crate::error::{Error, Result};
 use crate::frame::push_frame;
 use crate::obs::{obs_dim, observe};
 use crate::rng::Rng;
-use crate::scenario::Scenario;
+use crate::scenario::{RewardParts, Scenario};
 
 /// The distance to the target within which a chaser counts as taking part in a catch.
 pub const TEAM_RADIUS: f64 = 0.3;
@@ -37,6 +37,9 @@ pub struct Evaluation {
     /// Mean over episodes of the episode's summed team reward, extrinsic (eq. 5 without the
     /// emotion term, averaged over chasers), what a standing team is to be compared with.
     pub mean_return: f64,
+    /// [`Evaluation::mean_return`] term by term (eq. 5's distance term, r1, r2, r3, r4): which
+    /// penalty a team pays for how it catches.
+    pub mean_parts: RewardParts,
     /// Flat frames (see `frame.rs`) of the first episode, start included, if asked for.
     pub frames: Vec<f32>,
 }
@@ -87,6 +90,8 @@ pub fn evaluate_against(
         ..Evaluation::default()
     };
     let (mut time_sum, mut return_sum) = (0.0, 0.0);
+    let mut parts = RewardParts::default();
+    let share = 1.0 / team.chasers as f64;
     for k in 0..episodes {
         sc.reset(&mut rng);
         let record = with_frames && k == 0;
@@ -99,7 +104,14 @@ pub fn evaluate_against(
             let t = target(&sc)?;
             let out = sc.step(&actions, t, &mut rng);
             let rewards = &out.rewards[..team.chasers];
-            return_sum += rewards.iter().map(|r| r.extrinsic()).sum::<f64>() / team.chasers as f64;
+            for r in rewards {
+                return_sum += r.extrinsic() * share;
+                parts.distance += r.distance * share;
+                parts.search += r.search * share;
+                parts.obstacle += r.obstacle * share;
+                parts.crowd += r.crowd * share;
+                parts.bound += r.bound * share;
+            }
             if record {
                 push_frame(&sc, k + 1, Some(&out), &mut ev.frames);
             }
@@ -130,5 +142,12 @@ pub fn evaluate_against(
     };
     ev.mean_search_time = per_episode(time_sum);
     ev.mean_return = per_episode(return_sum);
+    ev.mean_parts = RewardParts {
+        distance: per_episode(parts.distance),
+        search: per_episode(parts.search),
+        obstacle: per_episode(parts.obstacle),
+        crowd: per_episode(parts.crowd),
+        bound: per_episode(parts.bound),
+    };
     Ok(ev)
 }

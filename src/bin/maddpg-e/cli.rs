@@ -103,8 +103,9 @@ enum Command {
         /// With --policy: the preset whose task is played (paper or browser).
         #[arg(long, default_value = "paper", requires = "policy")]
         preset: String,
-        /// With --policy: one config field, as key.path=value; may be repeated.
-        #[arg(long = "set", value_name = "KEY=VALUE", requires = "policy")]
+        /// One config field, as key.path=value; may be repeated. With --model it overrides the
+        /// model's own config for this evaluation (the reward or the task it is judged on).
+        #[arg(long = "set", value_name = "KEY=VALUE")]
         sets: Vec<String>,
         #[arg(long, default_value = "fixed1")]
         experiment: String,
@@ -376,6 +377,9 @@ fn run(cmd: Command) -> Result<i32, Error> {
                     if let Some(c) = criterion {
                         cfg.task.criterion = parse_criterion(&c)?;
                     }
+                    for s in &sets {
+                        cfg = cfg.set(s)?;
+                    }
                     let mut tr = Trainer::new(cfg)?;
                     tr.load_checkpoint(&bytes)?;
                     let ev = tr.evaluate(episodes, seed, frames)?;
@@ -430,6 +434,13 @@ fn run(cmd: Command) -> Result<i32, Error> {
                     "success_rate": ev.success_rate(),
                     "mean_search_time": ev.mean_search_time,
                     "mean_return": ev.mean_return,
+                    "mean_return_terms": {
+                        "distance": ev.mean_parts.distance,
+                        "r1_search": ev.mean_parts.search,
+                        "r2_obstacle": ev.mean_parts.obstacle,
+                        "r3_crowd": ev.mean_parts.crowd,
+                        "r4_bound": ev.mean_parts.bound,
+                    },
                     "team_catch_share": if ev.successes > 0 {
                         ev.team_catches as f64 / ev.successes as f64
                     } else {

@@ -16,7 +16,7 @@ PY := $(VENV)/bin/python
 
 .PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm bench-scaling \
         test-browser tools-chromium tools-cluster test-cluster \
-        mpe2-fixtures bench-env bench-update learn-browser bench-browser bench-first-chart reference results bench \
+        mpe2-fixtures native bench-env bench-update learn-browser bench-browser bench-first-chart reference results bench \
         ablations ablations-table
 
 serve: tools pkg
@@ -102,9 +102,19 @@ test-browser: tools-chromium dist
 	node --test --test-concurrency=1 tests/browser/
 
 # --- benchmarks ----------------------------------------------------------------------------
-bench-env: $(VENV)/.installed
+# The benchmarks time a CLI built for this machine's CPU (AVX2 and FMA where it has them), in its
+# own target directory so that the portable build's cache stays. Rust never fuses or reorders
+# float operations on its own, so its results are bit for bit the portable build's (README,
+# "Host-tuned build"); `make native` builds it for training runs too. The default build stays
+# portable: a binary built on a cluster's login node must run on every compute node.
+NATIVE_DIR := target/native
+NATIVE_BIN := $(NATIVE_DIR)/release/maddpg-e
+native:
+	RUSTFLAGS="-C target-cpu=native" cargo build --release --quiet --bin maddpg-e --target-dir $(NATIVE_DIR)
+
+bench-env: $(VENV)/.installed native
 	@$(PY) tests/python/mpe2_bench.py 20000 | tee target/bench-mpe2.json
-	@cargo run --release --quiet --bin maddpg-e -- bench --only env --steps 5000000 | tee target/bench-ours.json
+	@$(NATIVE_BIN) bench --only env --steps 5000000 | tee target/bench-ours.json
 	@$(PY) -c 'import json; a = json.load(open("target/bench-mpe2.json"))["steps_per_second"]; b = json.load(open("target/bench-ours.json"))["steps_per_second"]; print("ratio: %.0fx MPE2" % (b / a))'
 
 # Issue 3's learning check: every algorithm on fixed1 with the browser preset, seeds 1-3, both
@@ -168,11 +178,10 @@ ablations-table:
 BENCH_PYTHON ?= python3
 BENCH_SCALE ?= 1
 BENCH_CHROMIUM ?=
-bench: tools-rust
-	cargo build --release --quiet --bin maddpg-e
+bench: tools-rust native
 	@mkdir -p target/bench
 	@rm -f target/bench/wasm-chromium.json
-	RAYON_NUM_THREADS=1 target/release/maddpg-e bench --json --scale $(BENCH_SCALE) --out target/bench/native.json
+	RAYON_NUM_THREADS=1 $(NATIVE_BIN) bench --json --scale $(BENCH_SCALE) --out target/bench/native.json
 	wasm-pack build --release --target nodejs --out-dir target/pkg-node
 	node bench/wasm-node.mjs $(BENCH_SCALE) target/bench/wasm-node.json
 	@if [ -n "$(BENCH_CHROMIUM)" ]; then $(MAKE) --no-print-directory tools-chromium dist && \
@@ -195,15 +204,13 @@ bench: tools-rust
 	     if os.path.exists("target/bench/%s.json" % f) for j in [json.load(open("target/bench/%s.json" % f))]]'; \
 	else echo "PyTorch side skipped: $(BENCH_PYTHON) cannot import torch (pip install -r bench/requirements-torch.txt, or BENCH_PYTHON=...)"; fi
 
-bench-update:
-	cargo build --release --quiet --bin maddpg-e
-	@for b in 1024 256; do RAYON_NUM_THREADS=1 target/release/maddpg-e bench --only update --batch $$b --rounds 200; done
+bench-update: native
+	@for b in 1024 256; do RAYON_NUM_THREADS=1 $(NATIVE_BIN) bench --only update --batch $$b --rounds 200; done
 
 # How a round and a step grow with the team: 2 to 8 chasers, one JSON line each.
-bench-scaling:
-	cargo build --release --quiet --bin maddpg-e
+bench-scaling: native
 	@mkdir -p target/bench
-	RAYON_NUM_THREADS=1 target/release/maddpg-e bench --only scaling --scale $(BENCH_SCALE) | tee target/bench/scaling.jsonl
+	RAYON_NUM_THREADS=1 $(NATIVE_BIN) bench --only scaling --scale $(BENCH_SCALE) | tee target/bench/scaling.jsonl
 
 bench-browser: tools-chromium dist
 	node tests/browser/bench.mjs

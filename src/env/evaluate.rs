@@ -90,8 +90,8 @@ pub fn evaluate_against(
         ..Evaluation::default()
     };
     let (mut time_sum, mut return_sum) = (0.0, 0.0);
+    // Every chaser's every step, term by term; a mean per chaser and episode at the end.
     let mut parts = RewardParts::default();
-    let share = 1.0 / team.chasers as f64;
     for k in 0..episodes {
         sc.reset(&mut rng);
         let record = with_frames && k == 0;
@@ -104,13 +104,9 @@ pub fn evaluate_against(
             let t = target(&sc)?;
             let out = sc.step(&actions, t, &mut rng);
             let rewards = &out.rewards[..team.chasers];
+            return_sum += rewards.iter().map(|r| r.extrinsic()).sum::<f64>() / team.chasers as f64;
             for r in rewards {
-                return_sum += r.extrinsic() * share;
-                parts.distance += r.distance * share;
-                parts.search += r.search * share;
-                parts.obstacle += r.obstacle * share;
-                parts.crowd += r.crowd * share;
-                parts.bound += r.bound * share;
+                parts += *r;
             }
             if record {
                 push_frame(&sc, k + 1, Some(&out), &mut ev.frames);
@@ -142,12 +138,6 @@ pub fn evaluate_against(
     };
     ev.mean_search_time = per_episode(time_sum);
     ev.mean_return = per_episode(return_sum);
-    ev.mean_parts = RewardParts {
-        distance: per_episode(parts.distance),
-        search: per_episode(parts.search),
-        obstacle: per_episode(parts.obstacle),
-        crowd: per_episode(parts.crowd),
-        bound: per_episode(parts.bound),
-    };
+    ev.mean_parts = parts.scaled(per_episode(1.0) / team.chasers as f64);
     Ok(ev)
 }

@@ -84,11 +84,33 @@ impl RewardParts {
         self.distance + self.env()
     }
 
+    /// Every term times `s` (a sum of parts into a mean).
+    pub fn scaled(&self, s: f64) -> RewardParts {
+        RewardParts {
+            distance: s * self.distance,
+            search: s * self.search,
+            obstacle: s * self.obstacle,
+            crowd: s * self.crowd,
+            bound: s * self.bound,
+        }
+    }
+
     /// [`RewardParts::extrinsic`] and [`RewardParts::env`] with the penalties r2 + r3 + r4
     /// scaled by `s` (`train.penalty_ramp`'s curriculum).
     pub fn with_penalties_scaled(&self, s: f64) -> (f64, f64) {
         let pen = s * (self.obstacle + self.crowd + self.bound);
         (self.distance + self.search + pen, self.search + pen)
+    }
+}
+
+/// Term by term.
+impl std::ops::AddAssign for RewardParts {
+    fn add_assign(&mut self, o: RewardParts) {
+        self.distance += o.distance;
+        self.search += o.search;
+        self.obstacle += o.obstacle;
+        self.crowd += o.crowd;
+        self.bound += o.bound;
     }
 }
 

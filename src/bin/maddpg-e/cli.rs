@@ -210,6 +210,16 @@ impl ConfigArgs {
     }
 }
 
+/// `cfg` with eval's `--set`s made at once and validated once (as `ConfigArgs::resolve` does),
+/// so that fields that bound each other may come in any order.
+fn with_sets(cfg: &Config, sets: &[String]) -> Result<Config, Error> {
+    let mut patch = ConfigPatch::default();
+    for s in sets {
+        patch.set(s)?;
+    }
+    cfg.apply(&patch)
+}
+
 /// Runs the command line and returns the process exit code.
 pub fn main() -> i32 {
     // candle on several threads is slower for nets this small, and with RAYON_NUM_THREADS unset
@@ -377,9 +387,7 @@ fn run(cmd: Command) -> Result<i32, Error> {
                     if let Some(c) = criterion {
                         cfg.task.criterion = parse_criterion(&c)?;
                     }
-                    for s in &sets {
-                        cfg = cfg.set(s)?;
-                    }
+                    let cfg = with_sets(&cfg, &sets)?;
                     let mut tr = Trainer::new(cfg)?;
                     tr.load_checkpoint(&bytes)?;
                     let ev = tr.evaluate(episodes, seed, frames)?;
@@ -392,10 +400,7 @@ fn run(cmd: Command) -> Result<i32, Error> {
                     if let Some(c) = criterion {
                         cfg.task.criterion = parse_criterion(&c)?;
                     }
-                    for s in &sets {
-                        cfg = cfg.set(s)?;
-                    }
-                    cfg.validate()?;
+                    let cfg = with_sets(&cfg, &sets)?;
                     let ev =
                         maddpg_e::evaluate::evaluate(&cfg, episodes, seed, frames, |sc, _| {
                             Ok(policy.actions(sc))

@@ -205,6 +205,17 @@ pub struct TrainConfig {
     /// exploration noise, and stored like any other; the actors act from the next one on. 0
     /// (both presets) is the paper's: no demonstrations.
     pub demo_episodes: usize,
+    /// The weight of a behaviour-cloning term on the demonstrations, Q-filtered (DDPGfD's
+    /// successor, Nair et al. 2018): the demonstrations are kept in the replay for the whole
+    /// run, `demo_batch` of them join every update's batch (critics and actors learn from them
+    /// like any row), and on those rows chaser i's actor loss adds
+    /// `demo_bc * |mu_i(o_i) - a_i|^2` (the mean over the rows) wherever the critic values the
+    /// demonstrated action above the actor's, `Q_i(o, a) > Q_i(o, a_-i, mu_i(o_i))`. 0 (both
+    /// presets) is the paper's: no imitation. Needs `demo_episodes` and `engine = fast`.
+    pub demo_bc: f64,
+    /// Demonstration rows added to each update's batch when `demo_bc > 0`; Nair et al.: 128
+    /// beside 1,024 (an eighth).
+    pub demo_batch: usize,
     /// A curriculum on section 3.1's penalties (Bengio et al. 2009): what the critics learn
     /// from carries r2, r3 and r4 scaled by `min(1, episode / penalty_ramp)`, so that the
     /// chasers learn to approach before they learn to fear; the reported returns and the
@@ -251,6 +262,8 @@ impl Default for TrainConfig {
             target_noise_clip: 0.5,
             policy_delay: 1,
             demo_episodes: 0,
+            demo_bc: 0.0,
+            demo_batch: 32,
             penalty_ramp: 0,
             success_ramp: 0,
             icm: IcmConfig::default(),
@@ -1020,6 +1033,27 @@ impl Config {
             ),
         );
         c.count("train.demo_episodes", t.demo_episodes, 0, t.episodes);
+        c.range("train.demo_bc", t.demo_bc, 0.0, 1e3, false);
+        if t.demo_bc > 0.0 {
+            c.count("train.demo_batch", t.demo_batch, 1, t.batch_size);
+            let demo_steps = t.demo_episodes.saturating_mul(self.task.episode_len);
+            c.require(
+                t.demo_episodes > 0 && t.engine == Engine::Fast,
+                format!(
+                    "train.demo_bc = {} imitates demonstrations: it needs train.demo_episodes > 0 \
+                     (it is {}) and train.engine = fast",
+                    t.demo_bc, t.demo_episodes
+                ),
+            );
+            c.require(
+                demo_steps < t.replay_capacity,
+                format!(
+                    "train.demo_bc keeps the demonstrations in the replay: train.demo_episodes = {} \
+                     of up to task.episode_len = {} steps must fit below train.replay_capacity = {}",
+                    t.demo_episodes, self.task.episode_len, t.replay_capacity
+                ),
+            );
+        }
         c.count("train.penalty_ramp", t.penalty_ramp, 0, t.episodes);
         c.count("train.success_ramp", t.success_ramp, 0, t.episodes);
         c.require(

@@ -44,6 +44,9 @@ pub struct Transition<'a> {
 #[derive(Clone, Debug, Default)]
 pub struct Batch {
     pub size: usize,
+    /// The last `demo` of the `size` rows are demonstrations ([`Replay::sample_kept`]), which
+    /// the actors also imitate (`train.demo_bc`); 0 in a plain sample.
+    pub demo: usize,
     pub obs: Vec<f32>,
     pub act: Vec<f32>,
     pub rew: Vec<f32>,
@@ -72,6 +75,8 @@ pub struct Replay {
     act_all: usize,
     /// Floats per record.
     rec: usize,
+    /// Records `0..keep` are never overwritten: the demonstrations ([`Replay::protect`]).
+    keep: usize,
 }
 
 impl Replay {
@@ -93,6 +98,7 @@ impl Replay {
             obs_all,
             act_all,
             rec: 2 * obs_all + act_all + n + 1,
+            keep: 0,
         }
     }
 
@@ -140,7 +146,32 @@ impl Replay {
         })
     }
 
-    /// Stores `t`, overwriting the oldest transition once full.
+    /// Keeps every record stored so far for the rest of the run (the demonstrations that
+    /// `train.demo_bc` imitates): once full, the ring overwrites only the records after them.
+    /// Call it before the buffer first fills (the config makes sure the demonstrations fit).
+    pub fn protect(&mut self) {
+        self.keep = self.len.min(self.capacity.saturating_sub(1));
+    }
+
+    /// How many records [`Replay::protect`] keeps (0 if it was not called).
+    pub fn kept(&self) -> usize {
+        self.keep
+    }
+
+    /// This buffer with its first `keep` records kept, as a checkpoint saved it; refuses a
+    /// count that does not fit the stored records.
+    pub fn with_kept(mut self, keep: usize) -> Result<Replay> {
+        if keep > self.len || (keep > 0 && keep >= self.capacity) || self.next < keep {
+            return Err(Error::Checkpoint(format!(
+                "{keep} kept replay records do not fit a buffer of {} records (next {}, capacity {})",
+                self.len, self.next, self.capacity
+            )));
+        }
+        self.keep = keep;
+        Ok(self)
+    }
+
+    /// Stores `t`, overwriting the oldest transition (after the kept ones) once full.
     pub fn push(&mut self, t: &Transition) {
         self.push_masked(t, t.terminated as u8 as f32);
     }
@@ -165,24 +196,45 @@ impl Replay {
         r.copy_from_slice(t.rew);
         no.copy_from_slice(t.next_obs);
         d[0] = mask;
-        self.next = (self.next + 1) % self.capacity;
+        self.next = if self.next + 1 >= self.capacity {
+            self.keep
+        } else {
+            self.next + 1
+        };
         self.len = (self.len + 1).min(self.capacity);
     }
 
     /// `size` transitions drawn uniformly with replacement (openai/maddpg's sampler).
     pub fn sample(&self, size: usize, rng: &mut Rng) -> Batch {
         assert!(self.len > 0, "sampling an empty replay buffer");
-        let (n, obs_all, act_all, len) = (self.chasers, self.obs_all, self.act_all, self.rec);
+        let (n, obs_all, act_all) = (self.chasers, self.obs_all, self.act_all);
         let mut b = Batch {
-            size,
+            size: 0,
+            demo: 0,
             obs: Vec::with_capacity(size * obs_all),
             act: Vec::with_capacity(size * act_all),
             rew: Vec::with_capacity(size * n),
             next_obs: Vec::with_capacity(size * obs_all),
             terminated: Vec::with_capacity(size),
         };
+        self.draw(&mut b, size, self.len, rng);
+        b
+    }
+
+    /// `size` more rows for `b`, drawn uniformly from the kept records (the demonstrations),
+    /// counted in `b.demo`; nothing if no record is kept.
+    pub fn sample_kept(&self, b: &mut Batch, size: usize, rng: &mut Rng) {
+        if self.keep > 0 {
+            self.draw(b, size, self.keep, rng);
+            b.demo += size;
+        }
+    }
+
+    /// Appends `size` records drawn from the first `upto` to `b`.
+    fn draw(&self, b: &mut Batch, size: usize, upto: usize, rng: &mut Rng) {
+        let (n, obs_all, act_all, len) = (self.chasers, self.obs_all, self.act_all, self.rec);
         for _ in 0..size {
-            let at = rng.below(self.len) * len;
+            let at = rng.below(upto) * len;
             let rec = &self.data[at..at + len];
             let (o, rest) = rec.split_at(obs_all);
             let (a, rest) = rest.split_at(act_all);
@@ -194,6 +246,6 @@ impl Replay {
             b.next_obs.extend_from_slice(no);
             b.terminated.push(d[0]);
         }
-        b
+        b.size += size;
     }
 }

@@ -52,6 +52,9 @@ pub struct State {
     pub emotion: EmotionState,
     /// The replay slot written next.
     pub replay_next: usize,
+    /// Replay records kept for the whole run (`train.demo_bc`'s demonstrations; 0 without).
+    #[serde(default)]
+    pub replay_kept: usize,
     /// The learned target's replay slot written next (0 without one).
     #[serde(default)]
     pub prey_replay_next: usize,

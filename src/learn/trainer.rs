@@ -454,7 +454,13 @@ impl Trainer {
     }
 
     fn update(&mut self) -> Result<()> {
-        let batch = self.replay.sample(self.cfg.train.batch_size, &mut self.rng);
+        let t = &self.cfg.train;
+        let mut batch = self.replay.sample(t.batch_size, &mut self.rng);
+        if t.demo_bc > 0.0 {
+            // train.demo_bc: demonstrations join the batch once they are all stored.
+            self.replay
+                .sample_kept(&mut batch, t.demo_batch, &mut self.rng);
+        }
         let losses = self.agents.update_round(&batch, &mut self.rng)?;
         if let Some(icm) = self.icm.as_mut() {
             self.sums.icm_loss += icm.update(&batch, self.cfg.train.grad_clip)?;
@@ -493,6 +499,10 @@ impl Trainer {
             })
             .collect();
         self.store_returns(&pending, &rews);
+        if self.cfg.train.demo_bc > 0.0 && self.episode + 1 == self.cfg.train.demo_episodes {
+            // The last demonstration is stored: keep them all (train.demo_bc).
+            self.replay.protect();
+        }
         let s = &self.sums;
         let steps = self.sc.tally.steps.max(1);
         let intrinsic_total = match alg {
@@ -633,6 +643,7 @@ impl Trainer {
                 rng: self.rng.state(),
                 emotion: self.emotion.state(),
                 replay_next,
+                replay_kept: self.replay.kept(),
                 prey_replay_next,
                 opt_steps: opts
                     .iter()
@@ -692,7 +703,8 @@ impl Trainer {
             Replay::new(tr.cfg.train.replay_capacity, tr.cfg.world.team()),
             snap.replay,
             st.replay_next,
-        )?;
+        )?
+        .with_kept(st.replay_kept)?;
         tr.rng = Rng::from_state(&st.rng);
         tr.emotion.restore(&st.emotion);
         tr.episode = st.episode;

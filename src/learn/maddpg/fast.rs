@@ -207,6 +207,8 @@ impl Maddpg {
         let critic = Layers::read(&self.critic_vm, "critic", n, &cd)?;
         let actor = Layers::read(&self.actor_vm, "actor", n, &ad)?;
         let reg = self.cfg.actor_reg as f32;
+        let bc = self.cfg.demo_bc as f32;
+        let mut bc_sum = 0f64;
         let (mut q_mu_sum, mut pre_sq) = (0f64, 0f64);
         let mut joint = s.take_any(bs * ci);
         joint.copy_from_slice(&cur_in);
@@ -222,11 +224,20 @@ impl Maddpg {
             }
             let q = forward(&critic, i, rows(&joint, ci), bs, &mut s);
             q_mu_sum += q.output().iter().map(|&v| v as f64).sum::<f64>();
+            // train.demo_bc: the critic's value of the demonstrated joint actions, for the
+            // Q-filter below (the last b.demo rows).
+            let q_demo = (bc > 0.0 && b.demo > 0).then(|| {
+                let at = View {
+                    data: &cur_in,
+                    offset: (bs - b.demo) * ci,
+                    stride: ci,
+                };
+                forward(&critic, i, at, b.demo, &mut s)
+            });
             let mut d_q = s.take_any(bs);
             d_q.fill(-1.0 / bs as f32);
             let (_, d_in) = backward(&critic, rows(&joint, ci), &q, &d_q, false, true, &mut s);
             let d_in = d_in.expect("the input gradient was asked for");
-            s.recycle(q);
             s.give(d_q);
             let mut d_pre = s.take_any(bs * ACT_DIM); // every entry set below
             for r in 0..bs {
@@ -240,6 +251,25 @@ impl Maddpg {
                     joint[slot(r, i, k)] = cur_in[slot(r, i, k)];
                 }
             }
+            if let Some(qd) = q_demo {
+                // Nair et al. 2018: + demo_bc * |mu_i(o_i) - a_i|^2 (mean over the demonstration
+                // rows) where Q_i(o, a) > Q_i(o, a_-i, mu_i(o_i)).
+                let first = bs - b.demo;
+                for (d, &q_a) in qd.output().iter().enumerate() {
+                    let r = first + d;
+                    if q_a <= q.output()[r] {
+                        continue;
+                    }
+                    for k in 0..ACT_DIM {
+                        let th = pre[r * ACT_DIM + k].tanh();
+                        let e = th - cur_in[slot(r, i, k)];
+                        bc_sum += (e * e) as f64;
+                        d_pre[r * ACT_DIM + k] += bc * 2.0 * e * (1.0 - th * th) / b.demo as f32;
+                    }
+                }
+                s.recycle(qd);
+            }
+            s.recycle(q);
             let (g, _) = backward(
                 &actor,
                 obs_of(&b.obs, i, n, od),
@@ -271,7 +301,9 @@ impl Maddpg {
         if let (Some(c2), Some(t2)) = (&self.critic2_vm, &self.target_critic2_vm) {
             soft_update(c2, t2, self.cfg.tau)?;
         }
-        let actor = -q_mu_sum / n_b + self.cfg.actor_reg * pre_sq / (n_b * ACT_DIM as f64);
+        let actor = -q_mu_sum / n_b
+            + self.cfg.actor_reg * pre_sq / (n_b * ACT_DIM as f64)
+            + self.cfg.demo_bc * bc_sum / (n * b.demo.max(1)) as f64;
         self.last_actor = (actor, actor_grad);
         Ok(losses(self.last_actor))
     }

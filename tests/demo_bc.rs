@@ -1,0 +1,224 @@
+//! Learning from demonstrations with a Q-filtered behaviour-cloning term (`train.demo_bc`,
+//! Nair et al. 2018): the replay keeps the demonstrations when its ring wraps and samples them
+//! apart; where the critic values the demonstrated action below the actor's, the term does
+//! nothing (bit for bit); where it values it above, the actors move towards it; a run with
+//! demonstrations resumes exactly; and the config names what the term needs.
+
+mod common;
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+use candle_core::{Device, Tensor, Var};
+use maddpg_e::config::{Config, TrainConfig};
+use maddpg_e::maddpg::Maddpg;
+use maddpg_e::replay::{Batch, Replay, Transition};
+use maddpg_e::rng::Rng;
+use maddpg_e::trainer::Trainer;
+use maddpg_e::world::Team;
+
+/// A joint transition of three chasers whose reward is `tag` (to tell records apart).
+fn push_tagged(rb: &mut Replay, tag: f32) {
+    let (o, a) = ([0f32; common::OBS], [0f32; 6]);
+    rb.push(&Transition {
+        obs: &o,
+        act: &a,
+        rew: &[tag; 3],
+        next_obs: &o,
+        terminated: false,
+    });
+}
+
+#[test]
+fn the_replay_keeps_protected_records_when_it_wraps() {
+    let mut rb = Replay::new(5, Team::default());
+    for tag in [1.0, 2.0] {
+        push_tagged(&mut rb, tag); // the demonstrations
+    }
+    rb.protect();
+    assert_eq!(rb.kept(), 2);
+    for tag in 10..20 {
+        push_tagged(&mut rb, tag as f32); // wraps twice over the three free slots
+    }
+    let (data, next) = rb.raw();
+    let rew_at = |k: usize| data[k * rb.record_len() + common::OBS + 6];
+    assert_eq!(
+        (rew_at(0), rew_at(1)),
+        (1.0, 2.0),
+        "the demonstrations stay"
+    );
+    let mut rest: Vec<f32> = (2..5).map(rew_at).collect();
+    rest.sort_by(f32::total_cmp);
+    assert_eq!(rest, vec![17.0, 18.0, 19.0], "the others are the newest");
+    assert!((2..5).contains(&next));
+    // A sample from the kept records draws only demonstrations, and says how many rows are.
+    let mut rng = Rng::new(3);
+    let mut b = rb.sample(4, &mut rng);
+    rb.sample_kept(&mut b, 6, &mut rng);
+    assert_eq!((b.size, b.demo), (10, 6));
+    assert!(b.rew[4 * 3..].iter().all(|&r| r == 1.0 || r == 2.0));
+    // A checkpoint's count comes back, and one that cannot be right is refused in words.
+    let (data, next) = (data.to_vec(), next);
+    let back = Replay::from_raw(Replay::new(5, Team::default()), data.clone(), next).unwrap();
+    assert_eq!(back.clone().with_kept(2).unwrap().kept(), 2);
+    let err = back.with_kept(next + 1).unwrap_err().to_string();
+    assert!(err.contains("kept replay records do not fit"), "{err}");
+}
+
+/// Sets chaser i's critic to `Q_i = c * a_i,x` (its own action's first component; a ReLU pair
+/// passes it through the hidden layers), the same for its target.
+fn linear_critic(m: &Maddpg, c: f32) {
+    let (n, hidden, input) = (3, 64, common::OBS + 6);
+    let mut l0 = vec![0f32; n * input * hidden];
+    let mut l1 = vec![0f32; n * hidden * hidden];
+    let mut l2 = vec![0f32; n * hidden];
+    for i in 0..n {
+        let slot = common::OBS + 2 * i;
+        l0[(i * input + slot) * hidden] = 1.0; // h0 = relu(a_x)
+        l0[(i * input + slot) * hidden + 1] = -1.0; // h1 = relu(-a_x)
+        l1[i * hidden * hidden] = 1.0;
+        l1[i * hidden * hidden + hidden + 1] = 1.0;
+        l2[i * hidden] = c;
+        l2[i * hidden + 1] = -c;
+    }
+    let t = |v: &[f32], shape: (usize, usize, usize)| {
+        Tensor::from_slice(v, shape, &Device::Cpu).unwrap()
+    };
+    for vm in [&m.critic_vm, &m.target_critic_vm] {
+        let data = vm.data().lock().unwrap();
+        let set = |name: &str, v: &Tensor| data[name].set(v).unwrap();
+        set("critic.l0.weight", &t(&l0, (n, input, hidden)));
+        set("critic.l1.weight", &t(&l1, (n, hidden, hidden)));
+        set("critic.l2.weight", &t(&l2, (n, hidden, 1)));
+        for k in 0..3 {
+            let out = if k == 2 { 1 } else { hidden };
+            set(
+                &format!("critic.l{k}.bias"),
+                &t(&vec![0.0; n * out], (n, 1, out)),
+            );
+        }
+    }
+}
+
+/// 64 random rows, then 16 demonstration rows whose every chaser took `(ax, ay)`.
+fn batch_with_demos(ax: f32, ay: f32) -> Batch {
+    let mut b = common::random_batch(80, 11, 3);
+    b.demo = 16;
+    for r in 64..80 {
+        for i in 0..3 {
+            b.act[r * 6 + 2 * i] = ax;
+            b.act[r * 6 + 2 * i + 1] = ay;
+        }
+    }
+    b
+}
+
+/// A learner whose critic is the linear one and barely moves (critic lr 1e-9).
+fn learner(demo_bc: f64) -> Maddpg {
+    let cfg = TrainConfig {
+        demo_bc,
+        critic_lr: 1e-9,
+        ..TrainConfig::default()
+    };
+    let m = Maddpg::new(&cfg, Team::default(), &mut Rng::new(4)).unwrap();
+    linear_critic(&m, 1.0);
+    m
+}
+
+fn params(m: &Maddpg) -> Vec<Vec<f32>> {
+    m.named_vars()
+        .into_iter()
+        .map(|(_, v): (String, Var)| v.as_tensor().flatten_all().unwrap().to_vec1().unwrap())
+        .collect()
+}
+
+#[test]
+fn the_q_filter_drops_demonstrations_the_critic_values_below_the_actor() {
+    // Q_i = a_i,x and every demonstration took a_x = -1, below any tanh output: the filter
+    // rejects every row, so imitation changes nothing at all.
+    let b = batch_with_demos(-1.0, 0.8);
+    let (mut plain, mut bc) = (learner(0.0), learner(10.0));
+    for _ in 0..5 {
+        let lp = plain.update_fast(&b, &mut Rng::new(1)).unwrap();
+        let lb = bc.update_fast(&b, &mut Rng::new(1)).unwrap();
+        assert_eq!(lp.actor, lb.actor);
+    }
+    assert_eq!(params(&plain), params(&bc));
+}
+
+#[test]
+fn accepted_demonstrations_pull_the_actors_towards_them() {
+    // a_x = +1 is above every tanh output, so every row passes the filter. Q does not depend
+    // on a_y, so only imitation moves a_y towards the demonstrations' 0.8.
+    let b = batch_with_demos(1.0, 0.8);
+    let gap = |m: &Maddpg| {
+        let mut sum = 0.0;
+        for r in 64..80 {
+            let a = m
+                .act(&b.obs[r * common::OBS..(r + 1) * common::OBS])
+                .unwrap();
+            sum += (0..3).map(|i| (a[2 * i + 1] - 0.8).abs()).sum::<f32>();
+        }
+        sum / 48.0
+    };
+    let (mut plain, mut bc) = (learner(0.0), learner(10.0));
+    let before = gap(&bc);
+    for _ in 0..200 {
+        plain.update_fast(&b, &mut Rng::new(1)).unwrap();
+        bc.update_fast(&b, &mut Rng::new(1)).unwrap();
+    }
+    let (after_plain, after_bc) = (gap(&plain), gap(&bc));
+    assert!(
+        after_bc < 0.2 * before && after_bc < 0.2 * after_plain,
+        "mean |a_y - 0.8| on the demonstrations: {before} at the start, {after_bc} with \
+         imitation, {after_plain} without"
+    );
+}
+
+/// MADDPG on random starts whose first 20 episodes are the encircling script's, imitated.
+fn demo_config() -> Config {
+    let mut cfg = Config::preset("browser").unwrap();
+    cfg.train.algorithm = maddpg_e::config::Algorithm::Maddpg;
+    cfg.task.start = maddpg_e::config::Start::Random;
+    cfg.train.episodes = 40;
+    cfg.train.demo_episodes = 20;
+    cfg.train.demo_bc = 1.0;
+    cfg.train.learning_starts = 256;
+    cfg.train.replay_capacity = 1_500; // wraps: the demonstrations hold 1,000 records or fewer
+    cfg.train.seed = 9;
+    cfg
+}
+
+#[test]
+fn a_run_with_demonstrations_resumes_exactly() {
+    let cfg = demo_config();
+    let mut straight = Trainer::new(cfg.clone()).unwrap();
+    let (steps, records) = common::run_to_end(&mut straight);
+    let mut first = Trainer::new(cfg).unwrap();
+    for _ in 0..25 {
+        first.run_episode().unwrap();
+    }
+    let mut resumed = Trainer::restore(&first.snapshot().unwrap()).unwrap();
+    let (rest, resumed_records) = common::run_to_end(&mut resumed);
+    assert_eq!(steps[25..], rest[..]);
+    assert_eq!(records, resumed_records);
+    assert!(straight.snapshot_parts().unwrap().state.replay_kept > 0);
+}
+
+#[test]
+fn the_config_names_what_imitation_needs() {
+    let mut cfg = demo_config();
+    cfg.train.demo_episodes = 0;
+    let err = cfg.validate().unwrap_err().to_string();
+    assert!(
+        err.contains("train.demo_bc = 1 imitates demonstrations"),
+        "{err}"
+    );
+    let mut cfg = demo_config();
+    cfg.train.replay_capacity = 900;
+    let err = cfg.validate().unwrap_err().to_string();
+    assert!(
+        err.contains("train.demo_episodes = 20 of up to task.episode_len = 50 steps must fit below train.replay_capacity = 900"),
+        "{err}"
+    );
+}

@@ -194,14 +194,41 @@ pub fn to_bytes(p: &Parts) -> Result<Vec<u8>> {
 /// so that a crash at any moment leaves either the old snapshot or the new one, never half.
 #[cfg(not(target_arch = "wasm32"))]
 pub fn write_file(p: &Parts, path: &std::path::Path) -> Result<()> {
+    write_unsynced(p, path)?.commit()
+}
+
+/// A snapshot written to `path.tmp` but not yet in place: [`Unsynced::commit`] syncs it to the
+/// disk and renames it over `path`. The commit needs nothing of the trainer, so it may run on
+/// another thread while training goes on (a `paper` run's 470 MB snapshot waits 1-2 s on the
+/// disk); until it is done, `path` still holds the previous snapshot.
+#[cfg(not(target_arch = "wasm32"))]
+pub struct Unsynced {
+    pub tmp: std::path::PathBuf,
+    path: std::path::PathBuf,
+}
+
+#[cfg(not(target_arch = "wasm32"))]
+impl Unsynced {
+    /// Syncs the file, then renames it over the snapshot's path.
+    pub fn commit(self) -> Result<()> {
+        std::fs::File::open(&self.tmp)?.sync_all()?;
+        std::fs::rename(&self.tmp, &self.path)?;
+        Ok(())
+    }
+}
+
+/// Writes the snapshot to `path.tmp`; [`Unsynced::commit`] puts it in place.
+#[cfg(not(target_arch = "wasm32"))]
+pub fn write_unsynced(p: &Parts, path: &std::path::Path) -> Result<Unsynced> {
     let tmp = path.with_extension("tmp");
     let v = views(p)?;
     let refs: Vec<(&str, &F32View)> = v.iter().map(|(n, t)| (n.as_str(), t)).collect();
     safetensors::serialize_to_file(refs, Some(metadata(p)), &tmp)
         .map_err(|e| Error::Checkpoint(format!("cannot write {}: {e}", tmp.display())))?;
-    std::fs::File::open(&tmp)?.sync_all()?;
-    std::fs::rename(&tmp, path)?;
-    Ok(())
+    Ok(Unsynced {
+        tmp,
+        path: path.to_path_buf(),
+    })
 }
 
 /// Reads a snapshot, checking its format; the tensors are checked against a model when they

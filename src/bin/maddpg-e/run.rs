@@ -216,6 +216,8 @@ pub fn train_in(
     let mut csv = std::io::BufWriter::new(file);
     let every = tr.cfg.train.checkpoint_every;
     let mut snaps = SnapshotStats::default();
+    // The last snapshot's sync and rename, on its own thread while training goes on.
+    let mut syncing: Option<Syncing> = None;
     progress(tr.episodes_done());
     while !tr.finished() {
         tr.run_episode()?;
@@ -228,9 +230,17 @@ pub fn train_in(
         if (n % every == 0 || stop) && !tr.finished() {
             // The CSV reaches the snapshot's episode before the snapshot exists.
             csv.flush().map_err(|e| io(dir, EPISODES, e))?;
+            // The last one must be in place before its `.tmp` is written again.
+            wait_for(&mut syncing)?;
             let t = Instant::now();
-            maddpg_e::snapshot::write_file(&tr.snapshot_parts()?, &dir.join(SNAPSHOT))?;
-            snaps.record(t.elapsed().as_secs_f64(), &dir.join(SNAPSHOT));
+            let written =
+                maddpg_e::snapshot::write_unsynced(&tr.snapshot_parts()?, &dir.join(SNAPSHOT))?;
+            snaps.record(t.elapsed().as_secs_f64(), &written.tmp);
+            if stop {
+                written.commit()?;
+            } else {
+                syncing = Some(std::thread::spawn(move || written.commit()));
+            }
         }
         if stop && !tr.finished() {
             return Ok(Outcome::Interrupted(n));
@@ -238,10 +248,25 @@ pub fn train_in(
     }
     csv.flush().map_err(|e| io(dir, EPISODES, e))?;
     drop(csv);
+    wait_for(&mut syncing)?;
     finish(&tr, dir, resumed_from, t0.elapsed().as_secs_f64(), &snaps).map(Outcome::Finished)
 }
 
-/// Snapshots written in this sitting: how many, the slowest write and the largest file.
+/// A snapshot's sync and rename running on its own thread.
+type Syncing = std::thread::JoinHandle<maddpg_e::Result<()>>;
+
+/// Waits until the snapshot being synced (if any) is in place.
+fn wait_for(syncing: &mut Option<Syncing>) -> Result<(), Error> {
+    match syncing.take() {
+        Some(h) => h
+            .join()
+            .map_err(|_| Error::Checkpoint("the thread that syncs the snapshot panicked".into()))?,
+        None => Ok(()),
+    }
+}
+
+/// Snapshots written in this sitting: how many, the slowest write (on the training thread:
+/// the sync and rename run beside it) and the largest file.
 #[derive(Default)]
 struct SnapshotStats {
     writes: usize,

@@ -14,7 +14,7 @@ MPE2_VERSION := 1.1.1
 VENV := target/mpe2-venv
 PY := $(VENV)/bin/python
 
-.PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm bench-scaling \
+.PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm bench-scaling bench-ratios \
         test-browser tools-chromium tools-cluster test-cluster \
         mpe2-fixtures native bench-env bench-update learn-browser bench-browser bench-first-chart reference results bench \
         ablations ablations-table
@@ -203,6 +203,19 @@ bench: tools-rust native
 	     for name, f in (("native", "native"), ("wasm (Node)", "wasm-node"), ("wasm (Chromium)", "wasm-chromium")) \
 	     if os.path.exists("target/bench/%s.json" % f) for j in [json.load(open("target/bench/%s.json" % f))]]'; \
 	else echo "PyTorch side skipped: $(BENCH_PYTHON) cannot import torch (pip install -r bench/requirements-torch.txt, or BENCH_PYTHON=...)"; fi
+
+# The speed goals' ratios from runs interleaved in time (bench/ratios.py): BENCH_CYCLES cycles of
+# native, wasm (Node) and PyTorch back to back at BENCH_RATIO_SCALE, the median ratio per goal.
+# Needs a BENCH_PYTHON that imports torch; with BENCH_CHROMIUM=1 Chromium joins each cycle.
+BENCH_CYCLES ?= 7
+BENCH_RATIO_SCALE ?= 0.3
+bench-ratios: tools-rust native
+	@$(BENCH_PYTHON) -c 'import torch' 2>/dev/null || { echo "bench-ratios: $(BENCH_PYTHON) cannot import torch (pip install -r bench/requirements-torch.txt in a venv, then BENCH_PYTHON=V/bin/python)"; exit 1; }
+	@mkdir -p target/bench
+	wasm-pack build --release --target nodejs --out-dir target/pkg-node
+	@if [ -n "$(BENCH_CHROMIUM)" ]; then $(MAKE) --no-print-directory tools-chromium dist; fi
+	python3 bench/ratios.py $(BENCH_CYCLES) $(BENCH_RATIO_SCALE) $(NATIVE_BIN) $(BENCH_PYTHON) \
+	  target/bench/ratios.json $(if $(BENCH_CHROMIUM),chromium,)
 
 bench-update: native
 	@for b in 1024 256; do RAYON_NUM_THREADS=1 $(NATIVE_BIN) bench --only update --batch $$b --rounds 200; done

@@ -1,0 +1,92 @@
+"""The speed goals' ratios, from runs interleaved in time (`make bench-ratios`).
+
+This host's speed swings by up to 40 % within minutes (README, Measurements), so one harness run
+that times native, wasm and PyTorch one after the other carries that swing into their ratios.
+Here each cycle runs the three workloads back to back at a small scale (a few seconds each), the
+order rotated from cycle to cycle, and takes the ratios within the cycle; the median over the
+cycles is the figure, and the range shows the swing that remains.
+
+    python bench/ratios.py CYCLES SCALE NATIVE_BIN TORCH_PYTHON OUT.json [chromium]
+
+With `chromium` each cycle also runs the workload in headless Chromium, in a module worker on
+the page's wasm package (tests/browser/bench-wasm.mjs; `make dist` first).
+
+Only the standard library: PyTorch runs in TORCH_PYTHON's own process (bench/torch_update.py).
+"""
+
+import json
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+
+BATCHES = ("1024", "256")
+
+
+def run(name, scale, native_bin, torch_python, here):
+    """One workload at `scale`: its JSON (update_rounds_per_s, act_us)."""
+    out = tempfile.NamedTemporaryFile(suffix=".json", delete=False).name
+    env = dict(os.environ, RAYON_NUM_THREADS="1")
+    cmd = {
+        "native": [native_bin, "bench", "--json", "--scale", scale, "--out", out],
+        "wasm": ["node", os.path.join(here, "wasm-node.mjs"), scale, out],
+        "chromium": ["node", os.path.join(here, "..", "tests", "browser", "bench-wasm.mjs"), scale, out],
+        "torch": [torch_python, os.path.join(here, "torch_update.py"), scale, out],
+    }[name]
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, env=env)
+    with open(out) as f:
+        res = json.load(f)
+    os.unlink(out)
+    return res
+
+
+def main():
+    if len(sys.argv) not in (6, 7) or sys.argv[6:] not in ([], ["chromium"]):
+        sys.exit("usage: ratios.py CYCLES SCALE NATIVE_BIN TORCH_PYTHON OUT.json [chromium]")
+    cycles, scale, native_bin, torch_python, out = sys.argv[1:6]
+    here = os.path.dirname(os.path.abspath(__file__))
+    names = ["native", "wasm", "torch"] + sys.argv[6:]
+    wasms = [n for n in names if n in ("wasm", "chromium")]
+    rows = []
+    for c in range(int(cycles)):
+        order = names[c % len(names):] + names[:c % len(names)]
+        res = {n: run(n, scale, native_bin, torch_python, here) for n in order}
+        t = res["torch"]["update_rounds_per_s"]
+        row = {"cycle": c + 1, "order": order}
+        for n in ["native"] + wasms:
+            for b in BATCHES:
+                row[f"{n}_{b}"] = res[n]["update_rounds_per_s"][b] / t[b]
+            row[f"{n}_act_us"] = res[n]["act_us"]
+        for b in BATCHES:
+            row[f"torch_{b}"] = t[b]
+            row[f"native_rounds_{b}"] = res["native"]["update_rounds_per_s"][b]
+        rows.append(row)
+        parts = [
+            f"{n}/PyTorch {row[n + '_1024']:.2f}x, {row[n + '_256']:.2f}x, act {row[n + '_act_us']:.2f} us"
+            for n in ["native"] + wasms
+        ]
+        print(f"cycle {c + 1} ({' '.join(order)}): " + " | ".join(parts), flush=True)
+    keys = [k for k in rows[0] if k not in ("cycle", "order")]
+    summary = {
+        k: {
+            "median": statistics.median(r[k] for r in rows),
+            "min": min(r[k] for r in rows),
+            "max": max(r[k] for r in rows),
+        }
+        for k in keys
+    }
+    with open(out, "w") as f:
+        json.dump({"scale": float(scale), "cycles": rows, "summary": summary}, f, indent=1)
+        f.write("\n")
+    s = summary
+    fmt = lambda k: f"{s[k]['median']:.2f}x ({s[k]['min']:.2f}-{s[k]['max']:.2f})"
+    print(f"median over {cycles} cycles (range):")
+    print(f"  native/PyTorch: batch 1024 {fmt('native_1024')}, 256 {fmt('native_256')}; goal 1.5x")
+    for n in wasms:
+        print(f"  {n}/PyTorch: batch 1024 {fmt(n + '_1024')}, 256 {fmt(n + '_256')}; goal 0.5x, 1x")
+        print(f"  {n} act {s[n + '_act_us']['median']:.2f} us; goal < 5 us")
+
+
+if __name__ == "__main__":
+    main()

@@ -112,10 +112,17 @@ NATIVE_BIN := $(NATIVE_DIR)/release/maddpg-e
 native:
 	RUSTFLAGS="-C target-cpu=native" cargo build --release --quiet --bin maddpg-e --target-dir $(NATIVE_DIR)
 
+# BENCH_ENV_CYCLES cycles of MPE2 and ours back to back (the host's speed drifts within minutes):
+# the ratio within each cycle, then their median.
+BENCH_ENV_CYCLES ?= 3
 bench-env: $(VENV)/.installed native
-	@$(PY) tests/python/mpe2_bench.py 20000 | tee target/bench-mpe2.json
-	@$(NATIVE_BIN) bench --only env --steps 5000000 | tee target/bench-ours.json
-	@$(PY) -c 'import json; a = json.load(open("target/bench-mpe2.json"))["steps_per_second"]; b = json.load(open("target/bench-ours.json"))["steps_per_second"]; print("ratio: %.0fx MPE2" % (b / a))'
+	@rm -f target/bench-env-ratios.txt
+	@for c in $$(seq $(BENCH_ENV_CYCLES)); do \
+	  $(PY) tests/python/mpe2_bench.py 20000 | tee target/bench-mpe2.json && \
+	  $(NATIVE_BIN) bench --only env --steps 5000000 | tee target/bench-ours.json && \
+	  $(PY) -c 'import json; a = json.load(open("target/bench-mpe2.json"))["steps_per_second"]; b = json.load(open("target/bench-ours.json"))["steps_per_second"]; print("%.0f" % (b / a))' >> target/bench-env-ratios.txt && \
+	  echo "cycle $$c: $$(tail -1 target/bench-env-ratios.txt)x MPE2" || exit 1; done
+	@$(PY) -c 'import statistics; r = [float(x) for x in open("target/bench-env-ratios.txt")]; print("ratio: %.0fx MPE2 (median of %d cycles, %.0f-%.0f)" % (statistics.median(r), len(r), min(r), max(r)))'
 
 # Issue 3's learning check: every algorithm on fixed1 with the browser preset, seeds 1-3, both
 # search criteria; one summary line per run in runs/browser-summary.jsonl.

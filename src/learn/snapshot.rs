@@ -190,15 +190,9 @@ pub fn to_bytes(p: &Parts) -> Result<Vec<u8>> {
         .map_err(|e| Error::Checkpoint(format!("cannot serialise a snapshot: {e}")))
 }
 
-/// Writes the snapshot to `path` atomically: into `path.tmp`, synced, then renamed over `path`,
-/// so that a crash at any moment leaves either the old snapshot or the new one, never half.
-#[cfg(not(target_arch = "wasm32"))]
-pub fn write_file(p: &Parts, path: &std::path::Path) -> Result<()> {
-    write_unsynced(p, path)?.commit()
-}
-
 /// A snapshot written to `path.tmp` but not yet in place: [`Unsynced::commit`] syncs it to the
-/// disk and renames it over `path`. The commit needs nothing of the trainer, so it may run on
+/// disk and renames it over `path`, so that a crash at any moment leaves either the old
+/// snapshot or the new one, never half. The commit needs nothing of the trainer, so it may run on
 /// another thread while training goes on (a `paper` run's 470 MB snapshot waits 1-2 s on the
 /// disk); until it is done, `path` still holds the previous snapshot.
 #[cfg(not(target_arch = "wasm32"))]

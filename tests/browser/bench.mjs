@@ -2,6 +2,8 @@
 // fixed1 with the browser preset trains until the rolling success rate (last 100 episodes)
 // reaches 60 %, or the preset's episodes run out. Reports env steps/s and update rounds/s, the
 // wall time to 60 %, and the 95th percentile of requestAnimationFrame intervals while training.
+// With BENCH_TO_END=1 the run goes on to its end and the report adds the lowest rolling success
+// after the first 60 % (`min_after_60pct`): the task issue's "stays above it to the end".
 import { serve, browser } from './harness.mjs';
 
 const LIMIT_MS = Number(process.env.BENCH_LIMIT_MS || 15 * 60 * 1000);
@@ -13,7 +15,9 @@ try {
   await page.waitForFunction(() => window.__playground.runs[0]);
   const t0 = Date.now();
   await page.getByTestId('train').click();
+  const toEnd = process.env.BENCH_TO_END === '1';
   let reached = null;
+  let minAfter = null;
   let last = null;
   const rates = [];
   while (Date.now() - t0 < LIMIT_MS) {
@@ -31,9 +35,11 @@ try {
       };
     });
     if (last.stepsPerSec) rates.push(last);
+    if (reached !== null) minAfter = Math.min(minAfter, last.success100);
     if (last.episodes >= 100 && last.success100 >= 0.6 && reached === null) {
       reached = { seconds: (Date.now() - t0) / 1000, episodes: last.episodes };
-      break;
+      minAfter = last.success100;
+      if (!toEnd) break;
     }
     if (last.finished) break;
   }
@@ -43,6 +49,7 @@ try {
   const mean = (k) => rates.reduce((s, r) => s + r[k], 0) / Math.max(1, rates.length);
   console.log(JSON.stringify({
     reached_60pct: reached,
+    ...(toEnd ? { min_after_60pct: minAfter } : {}),
     final: last,
     mean_steps_per_sec: Math.round(mean('stepsPerSec')),
     mean_updates_per_sec: Number(mean('updatesPerSec').toFixed(1)),

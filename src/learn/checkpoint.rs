@@ -93,9 +93,9 @@ pub fn read_config(bytes: &[u8]) -> Result<Config> {
 }
 
 /// Copies the checkpoint's tensors into `vars`, all or nothing: every name must be present
-/// with the same shape and dtype, and the file must hold no other tensor.
-pub fn load_into(bytes: &[u8], vars: &[(String, Var)]) -> Result<Config> {
-    let cfg = read_config(bytes)?;
+/// with the same shape and dtype, and the file must hold no other tensor. The caller has
+/// checked the file's metadata with [`read_config`] (and its world against the run's).
+pub fn load_into(bytes: &[u8], vars: &[(String, Var)]) -> Result<()> {
     let st = SafeTensors::deserialize(bytes)
         .map_err(|e| Error::Checkpoint(format!("corrupt tensor data ({e})")))?;
     let mut tensors = HashMap::new();
@@ -111,8 +111,7 @@ pub fn load_into(bytes: &[u8], vars: &[(String, Var)]) -> Result<Config> {
             candle_core::safetensors::Load::load(&view, &Device::Cpu)?,
         );
     }
-    copy_tensors(&tensors, vars)?;
-    Ok(cfg)
+    copy_tensors(&tensors, vars)
 }
 
 /// Sets every variable of `vars` from the tensor of the same name, all or nothing: each must be

@@ -727,7 +727,7 @@ impl Trainer {
                 theirs.chasers, theirs.obstacles, ours.chasers, ours.obstacles, theirs.chasers, theirs.obstacles
             )));
         }
-        let loaded = crate::checkpoint::load_into(bytes, &self.named_vars()).map(|_| ());
+        let loaded = crate::checkpoint::load_into(bytes, &self.named_vars());
         // Even a refused checkpoint may have been read in part: never act on stale weights.
         self.agents.actors_changed();
         if let Some(icm) = &self.icm {

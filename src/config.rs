@@ -504,6 +504,33 @@ pub struct TaskConfig {
     pub walk_turn_noise: f64,
     /// The frame of the observation's relative vectors; SPEC 1.4: `world`.
     pub obs_frame: ObsFrame,
+    /// How the observation gives the target's position; SPEC 1.4: `offset`.
+    pub obs_target: ObsTarget,
+    /// What a chaser's second action means in `paper` dynamics; eq. 4: `accel`.
+    pub chaser_action: ChaserAction,
+}
+
+/// How a chaser observes where the target is (the `target_pos` and `target_seen` fields).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ObsTarget {
+    /// SPEC 1.4: the offset `p_t - p_i`, and 1 for seen.
+    #[default]
+    Offset,
+    /// The offset's unit vector, and its length in place of the 1 for seen (a deviation).
+    Bearing,
+}
+
+/// What a chaser's second action a1 sets (`paper` dynamics; the first, a0, always turns).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum ChaserAction {
+    /// Eq. 4: a1 is the acceleration, `v += a1 * accel * dt`.
+    #[default]
+    Accel,
+    /// a1 asks for the speed `(a1 + 1) / 2 * max_speed`, reached through eq. 4's acceleration
+    /// at most (a deviation: a servo between the policy and eq. 4, as the scripted teams steer).
+    Speed,
 }
 
 /// The frame in which a chaser observes the others (obstacles, teammates, the target).
@@ -530,6 +557,8 @@ impl Default for TaskConfig {
             evade: EvadeConfig::default(),
             walk_turn_noise: 0.5,
             obs_frame: ObsFrame::World,
+            obs_target: ObsTarget::Offset,
+            chaser_action: ChaserAction::Accel,
         }
     }
 }
@@ -1063,6 +1092,13 @@ impl Config {
                  does not test; set it to 0, or task.criterion = contain",
                 t.success_ramp
             ),
+        );
+        c.require(
+            self.task.chaser_action == ChaserAction::Accel
+                || self.world.dynamics == Dynamics::Paper,
+            "task.chaser_action = speed sets eq. 4's speed, which world.dynamics = mpe does not \
+             have; set it to accel, or world.dynamics = paper"
+                .to_string(),
         );
         c.range("train.icm.eta", t.icm.eta, 0.0, 1e3, false);
         c.range("train.icm.beta", t.icm.beta, 0.0, 1.0, false);

@@ -76,3 +76,13 @@ fn wrong_type_unknown_field_and_bad_variant_name_the_path() {
     let e = err(r#"{"emotion": "#);
     assert!(e.starts_with("invalid config"), "{e}");
 }
+
+#[test]
+fn the_speed_action_is_refused_without_eq4_speed() {
+    let mut cfg = Config::default();
+    cfg.world.dynamics = Dynamics::Mpe;
+    cfg.task.chaser_action = maddpg_e::config::ChaserAction::Speed;
+    let err = cfg.validate().unwrap_err().to_string();
+    assert!(err.contains("task.chaser_action = speed"), "{err}");
+    assert!(err.contains("world.dynamics = paper"), "{err}");
+}

@@ -5,7 +5,7 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use glam::DVec2;
-use maddpg_e::config::{Config, Criterion, TargetBehaviour};
+use maddpg_e::config::{ChaserAction, Config, Criterion, TargetBehaviour};
 use maddpg_e::rng::Rng;
 use maddpg_e::scenario::{Scenario, StartState, StepOutcome};
 use maddpg_e::world::{wrap_angle, World};
@@ -97,6 +97,30 @@ fn eq4_clamps_speed_to_zero_and_max_and_wraps_heading() {
     assert!((w.movers[TARGET].heading - want).abs() < 1e-12);
     assert!((wrap_angle(std::f64::consts::PI) - std::f64::consts::PI).abs() < EPS);
     assert!((wrap_angle(-std::f64::consts::PI) - std::f64::consts::PI).abs() < EPS);
+}
+
+#[test]
+fn the_speed_action_asks_for_a_speed_that_eq4_reaches_at_its_own_rate() {
+    let mut sc = scene(
+        [v(-0.5, 0.0), v(0.0, -0.5), v(0.5, 0.0)],
+        v(0.0, 0.5),
+        far_obstacles(),
+        Criterion::Contain,
+    );
+    sc.cfg.task.chaser_action = ChaserAction::Speed;
+    let mut rng = Rng::new(0);
+    // a1 = 0 asks chaser 0 for (0 + 1) / 2 * 1.0 = 0.5: eq. 4's 3.0 * 0.1 = 0.3 a step, then
+    // 0.5; a1 = -1 asks chaser 1 for 0 (it is at rest); a1 = 1 asks chaser 2 for 1.0.
+    for (want0, want2) in [(0.3, 0.3), (0.5, 0.6), (0.5, 0.9), (0.5, 1.0)] {
+        sc.step(&[[0.0, 0.0], [0.0, -1.0], [0.0, 1.0]], None, &mut rng);
+        let speed = |i: usize| sc.world.movers[i].speed;
+        assert!((speed(0) - want0).abs() < 1e-12, "{}", speed(0));
+        assert_eq!(speed(1), 0.0);
+        assert!((speed(2) - want2).abs() < 1e-12, "{}", speed(2));
+    }
+    // From 0.5, a1 = -0.6 asks for 0.2: one step of -0.3.
+    sc.step(&[[0.0, -0.6], [0.0, -1.0], [0.0, 1.0]], None, &mut rng);
+    assert!((sc.world.movers[0].speed - 0.2).abs() < 1e-12);
 }
 
 #[test]

@@ -8,7 +8,7 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use glam::DVec2;
-use maddpg_e::config::{Algorithm, Config, ObsFrame, Start, TargetBehaviour};
+use maddpg_e::config::{Algorithm, Config, ObsFrame, ObsTarget, Start, TargetBehaviour};
 use maddpg_e::evaluate::evaluate;
 use maddpg_e::frame::{entity_kinds, entity_offset, frame_len, push_frame};
 use maddpg_e::obs::{field, obs_dim, obs_fields, observe};
@@ -123,6 +123,41 @@ fn the_body_frame_turns_every_relative_vector_by_minus_the_heading() {
     for (k, (&got, &w)) in chaser3.iter().zip(&want).enumerate() {
         assert!((got as f64 - w).abs() < 1e-6, "offset {k}: {got} != {w}");
     }
+}
+
+#[test]
+fn the_bearing_gives_the_target_as_a_unit_vector_and_its_distance() {
+    let mut cfg = world(5, 1, 1);
+    cfg.task.obs_frame = ObsFrame::Body;
+    cfg.task.obs_target = ObsTarget::Bearing;
+    let mut sc = Scenario::new(&cfg);
+    sc.reset_to(
+        &five_and_one(),
+        &[0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.0],
+    );
+    let mut o = vec![0f32; 5 * 20];
+    observe(&sc, &mut o);
+    let chaser3 = &o[3 * 20..4 * 20];
+    // The target at (-0.4, -0.5) from chaser 3, (-0.5, 0.4) in its frame (as above), is
+    // sqrt(0.41) = 0.6403124 away, along (-0.5, 0.4) / 0.6403124 = (-0.7808688, 0.6246950).
+    let want = [-0.780_868_8, 0.624_695_0, 0.0, 0.0, 0.640_312_4];
+    for (k, (&got, &w)) in chaser3[15..].iter().zip(&want).enumerate() {
+        assert!(
+            (got as f64 - w).abs() < 1e-6,
+            "offset {}: {got} != {w}",
+            15 + k
+        );
+    }
+    // Everything else is as with the offset.
+    cfg.task.obs_target = ObsTarget::Offset;
+    let mut sc2 = Scenario::new(&cfg);
+    sc2.reset_to(
+        &five_and_one(),
+        &[0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.0],
+    );
+    let mut o2 = vec![0f32; 5 * 20];
+    observe(&sc2, &mut o2);
+    assert_eq!(chaser3[..15], o2[3 * 20..3 * 20 + 15]);
 }
 
 #[test]

@@ -5,7 +5,7 @@
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use glam::DVec2;
-use maddpg_e::config::{Config, Criterion, Start, TargetBehaviour};
+use maddpg_e::config::{ChaserAction, Config, Criterion, Start, TargetBehaviour};
 use maddpg_e::evaluate::evaluate;
 use maddpg_e::scenario::{Scenario, StartState};
 use maddpg_e::scripted::Policy;
@@ -261,5 +261,29 @@ fn the_calibrated_task_defeats_greedy_and_not_encircle() {
         let (greedy, encircle) = (rate(Policy::Greedy), rate(Policy::Encircle));
         assert!(greedy <= 0.2, "{start:?}: greedy {greedy}");
         assert!(encircle >= 0.6, "{start:?}: encircle {encircle}");
+    }
+}
+
+#[test]
+fn the_scripts_play_the_same_under_either_chaser_action() {
+    // The scripts steer by a wanted speed: under `task.chaser_action = speed` they send it as
+    // a1 and the servo turns it into the acceleration they sent before, so that every step,
+    // and the demonstrations the learners imitate, are the same.
+    let mut cfg = Config::default();
+    cfg.task.start = Start::Random;
+    for p in [Policy::Encircle, Policy::Greedy] {
+        let frames = |cfg: &Config| {
+            evaluate(cfg, 3, 5, true, |sc, _| Ok(p.actions(sc)))
+                .unwrap()
+                .frames
+        };
+        let accel = frames(&cfg);
+        let mut speed_cfg = cfg.clone();
+        speed_cfg.task.chaser_action = ChaserAction::Speed;
+        let speed = frames(&speed_cfg);
+        assert_eq!(accel.len(), speed.len());
+        for (k, (a, b)) in accel.iter().zip(&speed).enumerate() {
+            assert!((a - b).abs() < 1e-5, "{p:?}, value {k}: {a} != {b}");
+        }
     }
 }

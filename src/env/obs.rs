@@ -17,6 +17,11 @@
 //! `target_vel`) are turned by minus the chaser's heading: (ahead, to the left); the heading and
 //! the own position stay in the arena's axes.
 //!
+//! With `task.obs_target = bearing` `target_pos` holds the unit vector towards the target and
+//! `target_seen` its distance (both 0 out of range): a net reads the direction as sharply at
+//! the last 0.02 before eq. 15's window as across the arena, where the offset itself shrinks
+//! to nothing just where the aim matters most.
+//!
 //! ```
 //! use maddpg_e::obs::{field, obs_dim, obs_fields};
 //! use maddpg_e::world::Team;
@@ -83,10 +88,18 @@ pub fn observe(sc: &Scenario, out: &mut [f32]) {
     let target = *w.target();
     let max_speed = w.cfg.chaser.max_speed;
     let body = sc.cfg.task.obs_frame == crate::config::ObsFrame::Body;
+    let bearing = sc.cfg.task.obs_target == crate::config::ObsTarget::Bearing;
     let rel_target = |me: glam::DVec2| {
         let rel = target.pos - me;
         let seen = rel.length() <= sc.cfg.task.sense_range;
         match seen {
+            // task.obs_target = bearing: the unit vector and the distance apart, so that the
+            // direction stays as sharp at 0.02 as at 1 (eq. 15's window is 0.025 wide).
+            true if bearing => {
+                let d = rel.length();
+                let u = rel.normalize_or_zero();
+                [u.x, u.y, target.vel.x, target.vel.y, d]
+            }
             true => [rel.x, rel.y, target.vel.x, target.vel.y, 1.0],
             false => [0.0; 5],
         }

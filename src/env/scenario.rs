@@ -25,7 +25,7 @@
 
 use glam::DVec2;
 
-use crate::config::{Config, Criterion, Dynamics, Start, TargetBehaviour};
+use crate::config::{ChaserAction, Config, Criterion, Dynamics, Start, TargetBehaviour};
 use crate::emotion::EpisodeCounts;
 use crate::rng::Rng;
 use crate::world::{wrap_angle, World, MAX_CHASERS, MAX_MOVERS};
@@ -346,6 +346,11 @@ impl Scenario {
         assert_eq!(chaser_actions.len(), n, "one action per chaser");
         let mut actions = [[0.0; 2]; MAX_MOVERS];
         actions[..n].copy_from_slice(chaser_actions);
+        if self.cfg.task.chaser_action == ChaserAction::Speed {
+            for (i, a) in actions[..n].iter_mut().enumerate() {
+                a[1] = self.speed_servo(i, a[1]);
+            }
+        }
         actions[n] = target;
         self.world.step(&actions[..=n]);
         self.t += 1;
@@ -559,6 +564,15 @@ impl Scenario {
         f
     }
 
+    /// `task.chaser_action = speed`: eq. 4's acceleration action that brings chaser `i` as
+    /// near as it can in one step to the speed `(a1 + 1) / 2 * max_speed` that `a1` asks for.
+    fn speed_servo(&self, i: usize, a1: f64) -> f64 {
+        let w = &self.world;
+        let spec = w.spec(i);
+        let want = (a1.clamp(-1.0, 1.0) + 1.0) / 2.0 * spec.max_speed;
+        ((want - w.movers[i].speed) / (spec.accel * w.cfg.dt)).clamp(-1.0, 1.0)
+    }
+
     /// The action that moves the target along `dir` at `frac` of its top speed (also how the
     /// page turns arrow keys into the target's action).
     pub fn steer(&self, dir: DVec2, frac: f64) -> [f64; 2] {
@@ -580,8 +594,13 @@ impl Scenario {
                     dir.y.atan2(dir.x)
                 };
                 let turn = wrap_angle(want - me.heading) / (spec.turn_rate * w.cfg.dt);
-                let dv = (frac * spec.max_speed - me.speed) / (spec.accel * w.cfg.dt);
-                [turn.clamp(-1.0, 1.0), dv.clamp(-1.0, 1.0)]
+                let chaser = i < w.target_index();
+                let a1 = match self.cfg.task.chaser_action {
+                    // The wanted speed itself; `step` turns it into the same acceleration.
+                    ChaserAction::Speed if chaser => 2.0 * frac - 1.0,
+                    _ => (frac * spec.max_speed - me.speed) / (spec.accel * w.cfg.dt),
+                };
+                [turn.clamp(-1.0, 1.0), a1.clamp(-1.0, 1.0)]
             }
             Dynamics::Mpe => {
                 let a = dir.normalize_or_zero() * frac;

@@ -8,7 +8,8 @@
 # and SPEC 2's individual reward (results/*bearing-speed-individual-E). Each comparison runs
 # in OUT/NAME and resumes there if it was interrupted; copy its small files into results/NAME
 # (no episodes.csv, no networks). bearing-speed-individual-random is ind-tune-random-ei's
-# MADDPG-E and MADDPG-ICM beside v-individual's MADDPG, merged by `compare --gather`.
+# MADDPG-E and MADDPG-ICM beside v-individual's MADDPG, merged by `compare --gather` (and so
+# bearing-speed-ue10-n015-random: un-tune-random-ei beside v-ue10-n015).
 #
 # Usage (from the repository root, after `cargo build --release --bin maddpg-e`):
 #   OUT=runs/t20 results/bearing-speed.sh          # all, in this order; finished ones are skipped
@@ -75,3 +76,7 @@ run v-ind-ue5-n01 random 1-10 maddpg $BS $IND --set train.update_every=5 --set t
 UN="--set train.update_every=10 --set train.noise_start=0.15"
 run un-tune-random-ei random 1-10 maddpg-e,maddpg-icm $BS $UN
 run un-tune-fixed1 fixed1 1-10 $A $BS $UN
+# ... and the same on the report seeds (results/report-bearing-speed-ue10-n015-E)
+run un-report-random random 11-20 $A $BS $UN
+run un-report-fixed1 fixed1 11-20 $A $BS $UN
+run un-report-fixed2 fixed2 11-20 $A $BS $UN

@@ -127,21 +127,25 @@ fn the_body_frame_turns_every_relative_vector_by_minus_the_heading() {
 
 #[test]
 fn the_bearing_gives_the_target_as_a_unit_vector_and_its_distance() {
-    let mut cfg = world(5, 1, 1);
-    cfg.task.obs_frame = ObsFrame::Body;
-    cfg.task.obs_target = ObsTarget::Bearing;
-    let mut sc = Scenario::new(&cfg);
-    sc.reset_to(
-        &five_and_one(),
-        &[0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.0],
-    );
-    let mut o = vec![0f32; 5 * 20];
-    observe(&sc, &mut o);
-    let chaser3 = &o[3 * 20..4 * 20];
+    // Chaser 3's observation of the five-and-one scene in the body frame, under either mode.
+    let chaser3 = |target: ObsTarget| {
+        let mut cfg = world(5, 1, 1);
+        cfg.task.obs_frame = ObsFrame::Body;
+        cfg.task.obs_target = target;
+        let mut sc = Scenario::new(&cfg);
+        sc.reset_to(
+            &five_and_one(),
+            &[0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.0],
+        );
+        let mut o = vec![0f32; 5 * 20];
+        observe(&sc, &mut o);
+        o[3 * 20..4 * 20].to_vec()
+    };
+    let bearing = chaser3(ObsTarget::Bearing);
     // The target at (-0.4, -0.5) from chaser 3, (-0.5, 0.4) in its frame (as above), is
     // sqrt(0.41) = 0.6403124 away, along (-0.5, 0.4) / 0.6403124 = (-0.7808688, 0.6246950).
     let want = [-0.780_868_8, 0.624_695_0, 0.0, 0.0, 0.640_312_4];
-    for (k, (&got, &w)) in chaser3[15..].iter().zip(&want).enumerate() {
+    for (k, (&got, &w)) in bearing[15..].iter().zip(&want).enumerate() {
         assert!(
             (got as f64 - w).abs() < 1e-6,
             "offset {}: {got} != {w}",
@@ -149,15 +153,7 @@ fn the_bearing_gives_the_target_as_a_unit_vector_and_its_distance() {
         );
     }
     // Everything else is as with the offset.
-    cfg.task.obs_target = ObsTarget::Offset;
-    let mut sc2 = Scenario::new(&cfg);
-    sc2.reset_to(
-        &five_and_one(),
-        &[0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_2, 0.0, 0.0],
-    );
-    let mut o2 = vec![0f32; 5 * 20];
-    observe(&sc2, &mut o2);
-    assert_eq!(chaser3[..15], o2[3 * 20..3 * 20 + 15]);
+    assert_eq!(bearing[..15], chaser3(ObsTarget::Offset)[..15]);
 }
 
 #[test]

@@ -40,9 +40,7 @@ run() { # name experiment seeds algorithms extra...
   else nice "$B" compare --experiment "$ex" --seeds "$seeds" --algos "$algos" $C $D "$@" --out "$out" --jobs 2; fi
 }
 run tune-bs-random random 1-10 $A $BS
-run report-bs-random random 11-20 $A $BS
-run report-bs-fixed1 fixed1 11-20 $A $BS
-run report-bs-fixed2 fixed2 11-20 $A $BS
+for ex in random fixed1 fixed2; do run report-bs-$ex $ex 11-20 $A $BS; done
 run tune-bs-fixed1 fixed1 1-10 $A $BS
 run tune-bs-fixed2 fixed2 1-10 $A $BS
 run abl-static-bs random 1-10 maddpg $BS --set task.target=static
@@ -65,9 +63,7 @@ IND="--set reward.mode=individual"
 run ind-tune-random-ei random 1-10 maddpg-e,maddpg-icm $BS $IND
 run ind-tune-fixed1 fixed1 1-10 $A $BS $IND
 run ind-tune-fixed2 fixed2 1-10 $A $BS $IND
-run ind-report-random random 11-20 $A $BS $IND
-run ind-report-fixed1 fixed1 11-20 $A $BS $IND
-run ind-report-fixed2 fixed2 11-20 $A $BS $IND
+for ex in random fixed1 fixed2; do run ind-report-$ex $ex 11-20 $A $BS $IND; done
 run v-ind-ue10-n015 random 1-10 maddpg $BS $IND --set train.update_every=10 --set train.noise_start=0.15
 run v-ue10-n015 random 1-10 maddpg $BS --set train.update_every=10 --set train.noise_start=0.15
 run v-ind-ue5-n01 random 1-10 maddpg $BS $IND --set train.update_every=5 --set train.noise_start=0.1
@@ -77,6 +73,4 @@ UN="--set train.update_every=10 --set train.noise_start=0.15"
 run un-tune-random-ei random 1-10 maddpg-e,maddpg-icm $BS $UN
 run un-tune-fixed1 fixed1 1-10 $A $BS $UN
 # ... and the same on the report seeds (results/report-bearing-speed-ue10-n015-E)
-run un-report-random random 11-20 $A $BS $UN
-run un-report-fixed1 fixed1 11-20 $A $BS $UN
-run un-report-fixed2 fixed2 11-20 $A $BS $UN
+for ex in random fixed1 fixed2; do run un-report-$ex $ex 11-20 $A $BS $UN; done

@@ -91,12 +91,12 @@ pub fn observe(sc: &Scenario, out: &mut [f32]) {
     let bearing = sc.cfg.task.obs_target == crate::config::ObsTarget::Bearing;
     let rel_target = |me: glam::DVec2| {
         let rel = target.pos - me;
-        let seen = rel.length() <= sc.cfg.task.sense_range;
+        let d = rel.length();
+        let seen = d <= sc.cfg.task.sense_range;
         match seen {
             // task.obs_target = bearing: the unit vector and the distance apart, so that the
             // direction stays as sharp at 0.02 as at 1 (eq. 15's window is 0.025 wide).
             true if bearing => {
-                let d = rel.length();
                 let u = rel.normalize_or_zero();
                 [u.x, u.y, target.vel.x, target.vel.y, d]
             }

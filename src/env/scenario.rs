@@ -567,9 +567,15 @@ impl Scenario {
     /// `task.chaser_action = speed`: eq. 4's acceleration action that brings chaser `i` as
     /// near as it can in one step to the speed `(a1 + 1) / 2 * max_speed` that `a1` asks for.
     fn speed_servo(&self, i: usize, a1: f64) -> f64 {
+        let max_speed = self.world.spec(i).max_speed;
+        self.accel_to_speed(i, (a1.clamp(-1.0, 1.0) + 1.0) / 2.0 * max_speed)
+    }
+
+    /// Eq. 4's a1 (clamped to [-1, 1]) that brings mover `i` as near to speed `want` as one step
+    /// can: the speed servo's and the scripted steering's one rule.
+    fn accel_to_speed(&self, i: usize, want: f64) -> f64 {
         let w = &self.world;
         let spec = w.spec(i);
-        let want = (a1.clamp(-1.0, 1.0) + 1.0) / 2.0 * spec.max_speed;
         ((want - w.movers[i].speed) / (spec.accel * w.cfg.dt)).clamp(-1.0, 1.0)
     }
 
@@ -598,7 +604,7 @@ impl Scenario {
                 let a1 = match self.cfg.task.chaser_action {
                     // The wanted speed itself; `step` turns it into the same acceleration.
                     ChaserAction::Speed if chaser => 2.0 * frac - 1.0,
-                    _ => (frac * spec.max_speed - me.speed) / (spec.accel * w.cfg.dt),
+                    _ => self.accel_to_speed(i, frac * spec.max_speed),
                 };
                 [turn.clamp(-1.0, 1.0), a1.clamp(-1.0, 1.0)]
             }

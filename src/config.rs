@@ -205,6 +205,10 @@ pub struct TrainConfig {
     /// exploration noise, and stored like any other; the actors act from the next one on. 0
     /// (both presets) is the paper's: no demonstrations.
     pub demo_episodes: usize,
+    /// Which scripted team drives the demonstrations: `encircle` (the default, the paper's
+    /// encircling strategy) or `nearest` (the nearest chaser lands on the target, the others
+    /// stand clear; README "Who lands": it contains as often, and is a smoother map to clone).
+    pub demo_policy: DemoPolicy,
     /// The weight of a behaviour-cloning term on the demonstrations, Q-filtered (DDPGfD's
     /// successor, Nair et al. 2018): the demonstrations are kept in the replay for the whole
     /// run, `demo_batch` of them join every update's batch (critics and actors learn from them
@@ -213,6 +217,10 @@ pub struct TrainConfig {
     /// demonstrated action above the actor's, `Q_i(o, a) > Q_i(o, a_-i, mu_i(o_i))`. 0 (both
     /// presets) is the paper's: no imitation. Needs `demo_episodes` and `engine = fast`.
     pub demo_bc: f64,
+    /// Nair et al.'s Q-filter on `demo_bc`: imitate a demonstrated action only where the
+    /// critic values it above the actor's (true, the default). False imitates every
+    /// demonstration row, as DDPGfD's supervised term does (a diagnostic, README "Who lands").
+    pub demo_q_filter: bool,
     /// Demonstration rows added to each update's batch when `demo_bc > 0`; Nair et al.: 128
     /// beside 1,024 (an eighth).
     pub demo_batch: usize,
@@ -262,7 +270,9 @@ impl Default for TrainConfig {
             target_noise_clip: 0.5,
             policy_delay: 1,
             demo_episodes: 0,
+            demo_policy: DemoPolicy::Encircle,
             demo_bc: 0.0,
+            demo_q_filter: true,
             demo_batch: 32,
             penalty_ramp: 0,
             success_ramp: 0,
@@ -510,6 +520,17 @@ pub struct TaskConfig {
     pub chaser_action: ChaserAction,
 }
 
+/// The scripted team of `train.demo_episodes` (`src/env/scripted.rs`).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum DemoPolicy {
+    /// The encircling strategy: stations on a ring, then the nearest goes in.
+    #[default]
+    Encircle,
+    /// Only the landing: the nearest goes in, the others stand clear.
+    Nearest,
+}
+
 /// How a chaser observes where the target is (the `target_pos` and `target_seen` fields).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "lowercase")]
@@ -592,6 +613,11 @@ pub struct RewardConfig {
     pub bound_scale: f64,
     /// Eq. 5's distance coefficient: R_i includes -c * d_i; c = 0.1.
     pub distance_coef: f64,
+    /// The distance term counts only the distance beyond this: -c * max(d_i - floor, 0).
+    /// 0 is eq. 5. Above 0 (a deviation, off in both presets) a chaser gains nothing by
+    /// closing in nearer than the floor, so teammates may hold a ring around the target while
+    /// one lands in eq. 15's window, which only r1 pays for.
+    pub distance_floor: f64,
     /// Team or individual reward for the critics; SPEC 2: team.
     pub mode: RewardMode,
 }
@@ -606,6 +632,7 @@ impl Default for RewardConfig {
             bound_start: 0.9,
             bound_scale: 10.0,
             distance_coef: 0.1,
+            distance_floor: 0.0,
             mode: RewardMode::Team,
         }
     }
@@ -1000,6 +1027,7 @@ impl Config {
         c.range("reward.bound_start", r.bound_start, 0.0, w.arena_half, true);
         c.range("reward.bound_scale", r.bound_scale, 0.0, 1000.0, false);
         c.range("reward.distance_coef", r.distance_coef, 0.0, 10.0, false);
+        c.range("reward.distance_floor", r.distance_floor, 0.0, 2.0, false);
 
         let e = &self.emotion;
         c.range("emotion.phi", e.phi, 0.0, 1.0, false);

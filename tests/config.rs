@@ -43,6 +43,9 @@ fn out_of_range_names_field_and_range() {
     assert!(err(r#"{"task": {"episode_len": 0}}"#)
         .contains("task.episode_len = 0 is outside [1, 10000]"));
     assert!(err(r#"{"world": {"dt": 0}}"#).contains("world.dt = 0 is outside (0, 1]"));
+    assert!(err(r#"{"reward": {"distance_floor": -0.1}}"#)
+        .contains("reward.distance_floor = -0.1 is outside [0, 2]"));
+    assert!(err(r#"{"train": {"demo_policy": "greedy"}}"#).contains("demo_policy"));
     let both = err(r#"{"emotion": {"rho_min": 3, "rho_max": 2}}"#);
     assert!(
         both.contains("emotion.rho_min = 3 must be below emotion.rho_max = 2"),

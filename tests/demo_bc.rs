@@ -14,6 +14,7 @@ use maddpg_e::config::{Config, TrainConfig};
 use maddpg_e::maddpg::Maddpg;
 use maddpg_e::replay::{Batch, Replay, Transition};
 use maddpg_e::rng::Rng;
+use maddpg_e::scripted::Policy;
 use maddpg_e::trainer::Trainer;
 use maddpg_e::world::Team;
 
@@ -115,8 +116,13 @@ fn batch_with_demos(ax: f32, ay: f32) -> Batch {
 
 /// A learner whose critic is the linear one and barely moves (critic lr 1e-9).
 fn learner(demo_bc: f64) -> Maddpg {
+    learner_with(demo_bc, true)
+}
+
+fn learner_with(demo_bc: f64, demo_q_filter: bool) -> Maddpg {
     let cfg = TrainConfig {
         demo_bc,
+        demo_q_filter,
         critic_lr: 1e-9,
         ..TrainConfig::default()
     };
@@ -175,6 +181,35 @@ fn accepted_demonstrations_pull_the_actors_towards_them() {
     );
 }
 
+#[test]
+fn without_the_q_filter_every_demonstration_is_imitated() {
+    // The rows the filter rejects above (a_x = -1 against Q_i = a_i,x): without it the actors
+    // move towards them, against the critic, while the plain learner climbs Q.
+    let b = batch_with_demos(-1.0, 0.8);
+    let mean_ax = |m: &Maddpg| {
+        let mut sum = 0.0;
+        for r in 64..80 {
+            let a = m
+                .act(&b.obs[r * common::OBS..(r + 1) * common::OBS])
+                .unwrap();
+            sum += (0..3).map(|i| a[2 * i]).sum::<f32>();
+        }
+        sum / 48.0
+    };
+    let (mut plain, mut bc) = (learner(0.0), learner_with(10.0, false));
+    let before = mean_ax(&bc);
+    for _ in 0..200 {
+        plain.update_fast(&b, &mut Rng::new(1)).unwrap();
+        bc.update_fast(&b, &mut Rng::new(1)).unwrap();
+    }
+    let (after_plain, after_bc) = (mean_ax(&plain), mean_ax(&bc));
+    assert!(
+        after_bc < -0.5 && after_plain > before,
+        "mean a_x on the demonstrations: {before} at the start, {after_bc} imitated without \
+         the filter, {after_plain} without imitation"
+    );
+}
+
 /// MADDPG on random starts whose first 20 episodes are the encircling script's, imitated.
 fn demo_config() -> Config {
     let mut cfg = Config::preset("browser").unwrap();
@@ -203,6 +238,40 @@ fn a_run_with_demonstrations_resumes_exactly() {
     assert_eq!(steps[25..], rest[..]);
     assert_eq!(records, resumed_records);
     assert!(straight.snapshot_parts().unwrap().state.replay_kept > 0);
+}
+
+#[test]
+fn demo_policy_picks_the_script_that_drives_the_demonstrations() {
+    // Without noise (and a target without any) the demonstrations are the script's own
+    // actions (passed on as f32, hence the 1e-6): step for step, the trainer's chasers go where `nearest` sends them, not where
+    // `encircle` would.
+    let mut cfg = demo_config();
+    cfg.train.demo_policy = maddpg_e::config::DemoPolicy::Nearest;
+    (cfg.train.noise_start, cfg.train.noise_end) = (0.0, 0.0);
+    cfg.task.evade.noise = 0.0;
+    let mut tr = Trainer::new(cfg).unwrap();
+    tr.run(1).unwrap();
+    let mut differs = false;
+    for _ in 0..20 {
+        let mut sc = tr.scenario().clone();
+        let mut other = sc.clone();
+        let want = Policy::Nearest.actions(&sc);
+        sc.step(&want, None, &mut Rng::new(0));
+        other.step(&Policy::Encircle.actions(&other), None, &mut Rng::new(0));
+        tr.run(1).unwrap();
+        if tr.scenario().t == 1 {
+            break; // a new episode began: the comparison ends with the old one
+        }
+        for i in 0..3 {
+            let (got, p) = (tr.scenario().world.movers[i].pos, sc.world.movers[i].pos);
+            assert!(got.distance(p) < 1e-6, "chaser {i}: {got} against {p}");
+            differs |= other.world.movers[i].pos.distance(p) > 1e-3;
+        }
+    }
+    assert!(
+        differs,
+        "encircle and nearest agree on every step: the test cannot tell them apart"
+    );
 }
 
 #[test]

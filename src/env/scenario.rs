@@ -372,7 +372,8 @@ impl Scenario {
             let pi = w.movers[i].pos;
             let d = pi.distance(pt);
             let part = &mut out.rewards[i];
-            part.distance = -r.distance_coef * d;
+            // eq. 5's -c d_i, counted beyond `reward.distance_floor` (0: eq. 5 itself).
+            part.distance = -r.distance_coef * (d - r.distance_floor).max(0.0);
 
             let hit_obstacle = w.contacts.obstacle[i];
             if hit_obstacle {

@@ -20,7 +20,7 @@
 //! assert_eq!(rows[0].episode, 1);
 //! ```
 
-use crate::config::{Algorithm, Config, Engine, RewardMode, TargetBehaviour, Timing};
+use crate::config::{Algorithm, Config, DemoPolicy, Engine, RewardMode, TargetBehaviour, Timing};
 use crate::emotion::Emotion;
 use crate::error::Result;
 use crate::frame::push_frame;
@@ -261,9 +261,13 @@ impl Trainer {
             self.start_episode();
         }
         // Act: the actors' deterministic action plus Gaussian noise, clipped to [-1, 1]; in
-        // the first `demo_episodes` the encircling script's action instead of the actors'.
+        // the first `demo_episodes` the `demo_policy` script's action instead of the actors'.
         let mut act = if self.episode < self.cfg.train.demo_episodes {
-            let demo = Policy::Encircle.actions(&self.sc);
+            let script = match self.cfg.train.demo_policy {
+                DemoPolicy::Encircle => Policy::Encircle,
+                DemoPolicy::Nearest => Policy::Nearest,
+            };
+            let demo = script.actions(&self.sc);
             demo.iter().flatten().map(|&a| a as f32).collect()
         } else {
             self.agents.act(&self.obs)?

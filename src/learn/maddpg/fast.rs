@@ -253,11 +253,12 @@ impl Maddpg {
             }
             if let Some(qd) = q_demo {
                 // Nair et al. 2018: + demo_bc * |mu_i(o_i) - a_i|^2 (mean over the demonstration
-                // rows) where Q_i(o, a) > Q_i(o, a_-i, mu_i(o_i)).
+                // rows) where Q_i(o, a) > Q_i(o, a_-i, mu_i(o_i)) (everywhere without the
+                // train.demo_q_filter).
                 let first = bs - b.demo;
                 for (d, &q_a) in qd.output().iter().enumerate() {
                     let r = first + d;
-                    if q_a <= q.output()[r] {
+                    if self.cfg.demo_q_filter && q_a <= q.output()[r] {
                         continue;
                     }
                     for k in 0..ACT_DIM {

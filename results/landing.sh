@@ -1,0 +1,53 @@
+#!/usr/bin/env bash
+# The runs of the README's "Who lands: a floor under the distance term" (2026-12-17, fifth
+# sitting): the frozen configuration of "The target's bearing and a speed action" (C D BS in
+# results/lib.sh) with `reward.distance_floor` > 0, on the tuning seeds 1-10 first
+# (results/landing-NAME), then, frozen, on the report seeds 11-20 (results/report-landing-NAME).
+# Each comparison runs in OUT/NAME and resumes there if it was interrupted; copy its small
+# files into results/ (no episodes.csv, no networks).
+#
+# Usage (from the repository root, after `cargo build --release --bin maddpg-e`):
+#   OUT=runs/t21 results/landing.sh              # all, in this order; finished ones are skipped
+#   results/landing.sh shares DIR                # team catch share of every run in DIR
+#   results/landing.sh misses RUN                # RUN/episodes.csv: how the last 500 episodes fail
+set -euo pipefail
+OUT=${OUT:-runs/landing}
+. "$(dirname "$0")/lib.sh"
+if [ "${1:-}" = shares ]; then shares "$2"; exit; fi
+if [ "${1:-}" = misses ]; then # failed episodes: mean closest approach, share that reached eq. 15
+  python3 - "$2/episodes.csv" <<'PY'
+import csv, sys
+rows = list(csv.DictReader(open(sys.argv[1])))[-500:]
+fail = [r for r in rows if float(r["score"]) == 0]
+closest = sum(float(r["closest"]) for r in fail) / len(fail)
+inside = sum(float(r["closest"]) <= 0.025 for r in fail) / len(fail)
+print(f"{len(fail)} of {len(rows)} failed; closest {closest:.3f} on average; "
+      f"{100 * inside:.1f} % of them had a chaser inside the window (blocked)")
+PY
+  exit
+fi
+
+# MADDPG, tuning seeds: how high a floor
+for f in 0.15 0.3; do
+  run floor$f-random random 1-10 maddpg $BS --set reward.distance_floor=$f
+  run floor$f-fixed1 fixed1 1-10 maddpg $BS --set reward.distance_floor=$f
+done
+# MADDPG, tuning seeds, random starts: more of the encircling script (a heavier cloning term,
+# more demonstration episodes)
+run bc100-random random 1-10 maddpg $BS --set train.demo_bc=100
+run demo1500-random random 1-10 maddpg $BS --set train.demo_episodes=1500
+# What the actors hold of the script when they take over: MADDPG, random starts, seeds 1-4,
+# runs cut short at E episodes (500 of them demonstrations; train.success_ramp = E, since the
+# ramp may not outlast the run), greedy success at the end (results/landing-handover-E-NAME)
+for e in 600 1000 1500; do
+  run handover-$e random 1-4 maddpg $BS --episodes $e --set train.success_ramp=$e
+done
+H="--episodes 600 --set train.success_ramp=600"
+run handover-600-hidden128 random 1-4 maddpg $BS $H --set train.hidden=128
+run handover-600-hidden256 random 1-4 maddpg $BS $H --set train.hidden=256
+run handover-600-bc100 random 1-4 maddpg $BS $H --set train.demo_bc=100
+run handover-600-bc1000 random 1-4 maddpg $BS $H --set train.demo_bc=1000
+run handover-600-nearest random 1-4 maddpg $BS $H --set train.demo_policy=nearest
+run handover-600-noqf random 1-4 maddpg $BS $H --set train.demo_q_filter=false
+run handover-1000-noqf-bc1000 random 1-4 maddpg $BS --episodes 1000 --set train.success_ramp=1000 \
+  --set train.demo_q_filter=false --set train.demo_bc=1000

@@ -51,3 +51,17 @@ run handover-600-nearest random 1-4 maddpg $BS $H --set train.demo_policy=neares
 run handover-600-noqf random 1-4 maddpg $BS $H --set train.demo_q_filter=false
 run handover-1000-noqf-bc1000 random 1-4 maddpg $BS --episodes 1000 --set train.success_ramp=1000 \
   --set train.demo_q_filter=false --set train.demo_bc=1000
+# ... and with quieter demonstrations (train.demo_noise: the noise of the demonstration episodes
+# as a multiple of sigma)
+run handover-600-dn0 random 1-4 maddpg $BS $H --set train.demo_noise=0
+run handover-600-dn03 random 1-4 maddpg $BS $H --set train.demo_noise=0.3
+# MADDPG, tuning seeds, random starts: potential-based shaping on the distance
+# (train.approach_shaping = k, Phi = -k d_i), which pays the aim on every step
+for k in 1 5; do run shape$k-random random 1-10 maddpg $BS --set train.approach_shaping=$k; done
+# MADDPG, tuning seeds, random starts: an actor kept off tanh's flat ends (train.actor_reg, the
+# pre-tanh penalty), and eq. 15's window from the first episode or shrinking faster
+# (train.success_ramp)
+run reg001-random random 1-10 maddpg $BS --set train.actor_reg=0.01
+run reg01-random random 1-10 maddpg $BS --set train.actor_reg=0.1
+run ramp0-random random 1-10 maddpg $BS --set train.success_ramp=0
+run ramp1000-random random 1-10 maddpg $BS --set train.success_ramp=1000

@@ -20,6 +20,6 @@ shares() { # eval --seed 7, 200 greedy episodes of every run in $1: algo seed su
 run() { # name experiment seeds algorithms extra...: one comparison in OUT/name, resumed if cut
   local out=$OUT/$1 ex=$2 seeds=$3 algos=$4; shift 4
   if [ -f "$out/summary.md" ]; then echo "skip $out"; return; fi
-  if [ -d "$out" ]; then nice "$B" compare --resume "$out" --jobs 2
-  else nice "$B" compare --experiment "$ex" --seeds "$seeds" --algos "$algos" $C $D "$@" --out "$out" --jobs 2; fi
+  if [ -d "$out" ]; then nice "$B" compare --resume "$out" --jobs "${JOBS:-2}"
+  else nice "$B" compare --experiment "$ex" --seeds "$seeds" --algos "$algos" $C $D "$@" --out "$out" --jobs "${JOBS:-2}"; fi
 }

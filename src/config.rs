@@ -209,6 +209,11 @@ pub struct TrainConfig {
     /// encircling strategy) or `nearest` (the nearest chaser lands on the target, the others
     /// stand clear; README "Who lands": it contains as often, and is a smoother map to clone).
     pub demo_policy: DemoPolicy,
+    /// The exploration noise of the demonstration episodes, as a multiple of the schedule's
+    /// sigma: 1 (the default) adds the same noise as the actors get; 0 stores the script's
+    /// own actions. With `train.noise_corr` the noise a state reflects predicts the noise on
+    /// its action, so noisy demonstrations teach the clone part of the noise (README "Who lands").
+    pub demo_noise: f64,
     /// The weight of a behaviour-cloning term on the demonstrations, Q-filtered (DDPGfD's
     /// successor, Nair et al. 2018): the demonstrations are kept in the replay for the whole
     /// run, `demo_batch` of them join every update's batch (critics and actors learn from them
@@ -237,6 +242,13 @@ pub struct TrainConfig {
     /// reported, by the relaxed test; greedy evaluation always uses eq. 15 itself. 0 (both
     /// presets) is the paper's: eq. 15 from the first episode.
     pub success_ramp: usize,
+    /// Potential-based shaping of what the critics learn from (Ng, Harada and Russell 1999),
+    /// with the potential `Phi = -k d_i`: chaser i's reward gains `k (d_i - gamma d_i')` per
+    /// step (`k d_i` on the step that ends the episode by a search, whose potential is 0),
+    /// which leaves the optimal policies as they are and pays every step for the distance
+    /// closed, the aim included. Not in the logged or evaluated returns. 0 (both presets) is
+    /// the paper's: no shaping (README "Who lands").
+    pub approach_shaping: f64,
     /// The curiosity module of `maddpg-icm`.
     pub icm: IcmConfig,
 }
@@ -271,11 +283,13 @@ impl Default for TrainConfig {
             policy_delay: 1,
             demo_episodes: 0,
             demo_policy: DemoPolicy::Encircle,
+            demo_noise: 1.0,
             demo_bc: 0.0,
             demo_q_filter: true,
             demo_batch: 32,
             penalty_ramp: 0,
             success_ramp: 0,
+            approach_shaping: 0.0,
             icm: IcmConfig::default(),
         }
     }
@@ -1091,6 +1105,7 @@ impl Config {
         );
         c.count("train.demo_episodes", t.demo_episodes, 0, t.episodes);
         c.range("train.demo_bc", t.demo_bc, 0.0, 1e3, false);
+        c.range("train.demo_noise", t.demo_noise, 0.0, 10.0, false);
         if t.demo_bc > 0.0 {
             c.count("train.demo_batch", t.demo_batch, 1, t.batch_size);
             let demo_steps = t.demo_episodes.saturating_mul(self.task.episode_len);
@@ -1113,6 +1128,13 @@ impl Config {
         }
         c.count("train.penalty_ramp", t.penalty_ramp, 0, t.episodes);
         c.count("train.success_ramp", t.success_ramp, 0, t.episodes);
+        c.range(
+            "train.approach_shaping",
+            t.approach_shaping,
+            0.0,
+            100.0,
+            false,
+        );
         c.require(
             t.success_ramp == 0 || self.task.criterion == Criterion::Contain,
             format!(

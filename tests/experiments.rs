@@ -628,4 +628,25 @@ fn eval_draws_the_first_episodes_paths() {
     assert!(svg.contains(want), "{want} not in the figure");
     assert!(svg.contains("encircle team, fixed1") && svg.contains("chaser 3"));
     assert!(read(base.with_extension("png")).starts_with(b"\x89PNG"));
+    // The steps as a table: a row per frame, the distances those of the positions beside them.
+    let csv = std::fs::read_to_string(base.with_extension("csv")).unwrap();
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    assert_eq!(head.len(), 4 + 4 * 4 + 3);
+    let col = |name: &str| head.iter().position(|&h| h == name).unwrap();
+    let rows: Vec<Vec<f64>> = lines
+        .map(|l| l.split(',').map(|x| x.parse().unwrap()).collect())
+        .collect();
+    assert!(rows.len() >= 2 && rows[0][col("step")] == 0.0);
+    for r in &rows {
+        let d = (r[col("chaser2_x")] - r[col("target_x")])
+            .hypot(r[col("chaser2_y")] - r[col("target_y")]);
+        assert!(
+            (d - r[col("dist_2")]).abs() < 2e-5,
+            "{d} against {}",
+            r[col("dist_2")]
+        );
+    }
+    let last = rows.last().unwrap();
+    assert_eq!(last[col("terminated")] == 1.0, caught);
 }

@@ -1,7 +1,9 @@
 //! One greedy episode drawn as the paper's Figures 4 and 8 draw theirs: the arena, the two
 //! obstacles, and each chaser's and the target's path from its start (a ring) to where it stood
 //! when the episode ended (a disc of its radius), from the frames of [`crate::evaluate`]
-//! (`maddpg-e eval --figure`). Native only, like the other figures.
+//! (`maddpg-e eval --figure`), and the same steps as a table (`FIGURE.csv`: every mover's
+//! position, heading and speed, each chaser's distance to the target, the masks) to read how
+//! a chaser came in. Native only, like the other figures.
 
 use std::path::{Path, PathBuf};
 
@@ -141,5 +143,52 @@ pub fn write(
         draw(&root, frames, team, arena_half, title)?;
         root.present().map_err(plot_err)?;
     }
-    Ok(vec![svg, png])
+    let csv = base.with_extension("csv");
+    std::fs::write(&csv, steps_csv(frames, team))
+        .map_err(|e| Error::Input(format!("cannot write {}: {e}", csv.display())))?;
+    Ok(vec![svg, png, csv])
+}
+
+/// The frames as CSV, one row per step: step, searched_mask, fear_mask, terminated, then per
+/// mover (`chaser1`.., `target`) x, y, heading and speed, and per chaser `dist_i` to the target.
+pub fn steps_csv(frames: &[f32], team: Team) -> String {
+    let len = frame_len(team);
+    let movers = team.chasers + 1;
+    let name = |e: usize| match e < team.chasers {
+        true => format!("chaser{}", e + 1),
+        false => "target".to_string(),
+    };
+    let mut out = String::from("step,searched_mask,fear_mask,terminated");
+    for e in 0..movers {
+        for f in ["x", "y", "heading", "speed"] {
+            out += &format!(",{}_{f}", name(e));
+        }
+    }
+    for i in 0..team.chasers {
+        out += &format!(",dist_{}", i + 1);
+    }
+    out.push('\n');
+    let at = |fr: &[f32], e: usize, f: &str| fr[entity_offset(team, e, f).expect("a field")] as f64;
+    for fr in frames.chunks_exact(len) {
+        let head = |f: &str| fr[header_offset(f).expect("a header field")];
+        out += &format!(
+            "{},{},{},{}",
+            head("step"),
+            head("searched_mask"),
+            head("fear_mask"),
+            head("terminated")
+        );
+        for e in 0..movers {
+            for f in ["x", "y", "heading", "speed"] {
+                out += &format!(",{:.5}", at(fr, e, f));
+            }
+        }
+        let t = team.chasers;
+        for i in 0..team.chasers {
+            let d = (at(fr, i, "x") - at(fr, t, "x")).hypot(at(fr, i, "y") - at(fr, t, "y"));
+            out += &format!(",{d:.5}");
+        }
+        out.push('\n');
+    }
+    out
 }

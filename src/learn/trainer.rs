@@ -31,8 +31,10 @@ use crate::obs::{obs_dim, observe};
 use crate::prey::{observe_prey, prey_obs_dim, prey_reward, Prey};
 use crate::replay::{Replay, Transition};
 use crate::rng::Rng;
-use crate::scenario::Scenario;
+use crate::scenario::{Scenario, StepOutcome};
 use crate::scripted::Policy;
+use crate::shaping::approach;
+use crate::world::MAX_MOVERS;
 
 /// A transition of the running episode, kept aside until C_m is known (`relabel` timing).
 struct Pending {
@@ -262,20 +264,23 @@ impl Trainer {
         }
         // Act: the actors' deterministic action plus Gaussian noise, clipped to [-1, 1]; in
         // the first `demo_episodes` the `demo_policy` script's action instead of the actors'.
-        let mut act = if self.episode < self.cfg.train.demo_episodes {
+        let demo = self.episode < self.cfg.train.demo_episodes;
+        // train.demo_noise scales the noise of the demonstration episodes.
+        let sigma = self.sums.sigma * if demo { self.cfg.train.demo_noise } else { 1.0 };
+        let mut act = if demo {
             let script = match self.cfg.train.demo_policy {
                 DemoPolicy::Encircle => Policy::Encircle,
                 DemoPolicy::Nearest => Policy::Nearest,
             };
-            let demo = script.actions(&self.sc);
-            demo.iter().flatten().map(|&a| a as f32).collect()
+            let acts = script.actions(&self.sc);
+            acts.iter().flatten().map(|&a| a as f32).collect()
         } else {
             self.agents.act(&self.obs)?
         };
         let rho = self.cfg.train.noise_corr;
         if rho == 0.0 {
             for a in &mut act {
-                *a = (*a as f64 + self.sums.sigma * self.rng.normal()).clamp(-1.0, 1.0) as f32;
+                *a = (*a as f64 + sigma * self.rng.normal()).clamp(-1.0, 1.0) as f32;
             }
         } else {
             // train.noise_corr: AR(1) noise with spread sigma, fresh at the episode's first step.
@@ -283,7 +288,7 @@ impl Trainer {
             self.noise.resize(act.len(), 0.0);
             let keep = (1.0 - rho * rho).sqrt();
             for (a, n) in act.iter_mut().zip(&mut self.noise) {
-                let e = self.sums.sigma * self.rng.normal();
+                let e = sigma * self.rng.normal();
                 *n = if fresh { e } else { rho * *n + keep * e };
                 *a = (*a as f64 + *n).clamp(-1.0, 1.0) as f32;
             }
@@ -297,6 +302,7 @@ impl Trainer {
             }
             None => None,
         };
+        let before = self.target_distances();
         let out = self.sc.step(&actions, target_act, &mut self.rng);
         self.last = Some(out);
         if let (Some(prey), Some(a)) = (self.prey.as_mut(), target_act) {
@@ -332,6 +338,7 @@ impl Trainer {
         } else {
             (ext, env)
         };
+        let ext = self.shaped(ext, &before, &out);
 
         let relabel = self.cfg.train.algorithm == Algorithm::MaddpgE
             && self.cfg.emotion.timing == Timing::Relabel;
@@ -386,6 +393,27 @@ impl Trainer {
             self.between_episodes = true;
         }
         Ok(())
+    }
+
+    /// Each chaser's distance to the target now.
+    fn target_distances(&self) -> [f64; MAX_MOVERS] {
+        let w = &self.sc.world;
+        let mut d = [0.0; MAX_MOVERS];
+        for (di, c) in d.iter_mut().zip(w.chasers()) {
+            *di = c.pos.distance(w.target().pos);
+        }
+        d
+    }
+
+    /// `ext` plus `train.approach_shaping`'s potential-based term (`src/learn/shaping.rs`).
+    fn shaped(&self, mut ext: Vec<f64>, before: &[f64], out: &StepOutcome) -> Vec<f64> {
+        let (k, gamma) = (self.cfg.train.approach_shaping, self.cfg.train.gamma);
+        if k > 0.0 {
+            for (i, e) in ext.iter_mut().enumerate() {
+                *e += approach(k, gamma, before[i], out.distance[i], out.terminated);
+            }
+        }
+        ext
     }
 
     /// The factor of r2-r4 in what the critics learn from in this episode (`train.penalty_ramp`).

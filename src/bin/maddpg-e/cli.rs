@@ -117,7 +117,7 @@ enum Command {
         #[arg(long)]
         criterion: Option<String>,
         /// Also draw the first episode's paths (the paper's Figures 4 and 8) into FIGURE.svg
-        /// and FIGURE.png.
+        /// and FIGURE.png, and write its steps (positions, speeds, distances) to FIGURE.csv.
         #[arg(long, value_name = "FIGURE")]
         figure: Option<PathBuf>,
     },

@@ -1,10 +1,12 @@
 #!/usr/bin/env bash
-# The runs of the README's "Who lands: a floor under the distance term" (2026-12-17, fifth
+# The runs of the README's "Who lands" and "Eq. 15 from the first episode" (2026-12-17, fifth
 # sitting): the frozen configuration of "The target's bearing and a speed action" (C D BS in
-# results/lib.sh) with `reward.distance_floor` > 0, on the tuning seeds 1-10 first
+# results/lib.sh) with one change at a time, on the tuning seeds 1-10 first
 # (results/landing-NAME), then, frozen, on the report seeds 11-20 (results/report-landing-NAME).
 # Each comparison runs in OUT/NAME and resumes there if it was interrupted; copy its small
-# files into results/ (no episodes.csv, no networks).
+# files into results/ (no episodes.csv, no networks). results/landing-ramp0-all-{random,fixed1}
+# are ramp0-ei-E's MADDPG-E and MADDPG-ICM beside ramp0-E's MADDPG, merged by `compare --gather`
+# (ramp0-all-fixed2 ran as one); each report folder's shares.txt is `shares` on its runs.
 #
 # Usage (from the repository root, after `cargo build --release --bin maddpg-e`):
 #   OUT=runs/t21 results/landing.sh              # all, in this order; finished ones are skipped
@@ -65,3 +67,20 @@ run reg001-random random 1-10 maddpg $BS --set train.actor_reg=0.01
 run reg01-random random 1-10 maddpg $BS --set train.actor_reg=0.1
 run ramp0-random random 1-10 maddpg $BS --set train.success_ramp=0
 run ramp1000-random random 1-10 maddpg $BS --set train.success_ramp=1000
+# eq. 15 from the first episode (train.success_ramp = 0) on fixed1, and beside the remedies that
+# gave random starts 6-8 points before (update_every 10 and noise_start 0.15; the individual reward)
+run ramp0-fixed1 fixed1 1-10 maddpg $BS --set train.success_ramp=0
+run ramp0-un-random random 1-10 maddpg $BS --set train.success_ramp=0 --set train.update_every=10 --set train.noise_start=0.15
+run ramp0-ind-random random 1-10 maddpg $BS --set train.success_ramp=0 --set reward.mode=individual
+# eq. 15 from the first episode for MADDPG-E and MADDPG-ICM on the tuning seeds
+# (results/landing-ramp0-E with MADDPG's ramp0-random / ramp0-fixed1 beside them)
+run ramp0-ei-random random 1-10 maddpg-e,maddpg-icm $BS --set train.success_ramp=0
+run ramp0-ei-fixed1 fixed1 1-10 maddpg-e,maddpg-icm $BS --set train.success_ramp=0
+# The frozen configuration with eq. 15 from the first episode, kept on the tuning seeds above
+# (all three algorithms rose on random starts and their mean on fixed1): once on the report
+# seeds 11-20 (results/report-landing-ramp0-E), and fixed2 on the tuning seeds
+R0="--set train.success_ramp=0"
+for ex in random fixed1 fixed2; do run report-ramp0-$ex $ex 11-20 $A $BS $R0; done
+run ramp0-all-fixed2 fixed2 1-10 $A $BS $R0
+# ... and the individual reward with it on fixed1 (MADDPG, tuning seeds)
+run ramp0-ind-fixed1 fixed1 1-10 maddpg $BS $R0 --set reward.mode=individual

@@ -17,9 +17,15 @@ shares() { # eval --seed 7, 200 greedy episodes of every run in $1: algo seed su
   done
 }
 
-run() { # name experiment seeds algorithms extra...: one comparison in OUT/name, resumed if cut
+# One comparison in OUT/name, resumed if it was cut. Two runners of one script (JOBS=1 each)
+# share the work: each takes the next comparison no other holds (OUT/name.lock; a runner that
+# was killed leaves its lock behind: remove it before running again).
+run() { # name experiment seeds algorithms extra...
   local out=$OUT/$1 ex=$2 seeds=$3 algos=$4; shift 4
   if [ -f "$out/summary.md" ]; then echo "skip $out"; return; fi
+  mkdir -p "$OUT"
+  if ! mkdir "$out.lock" 2>/dev/null; then echo "busy $out (another runner holds $out.lock)"; return; fi
   if [ -d "$out" ]; then nice "$B" compare --resume "$out" --jobs "${JOBS:-2}"
   else nice "$B" compare --experiment "$ex" --seeds "$seeds" --algos "$algos" $C $D "$@" --out "$out" --jobs "${JOBS:-2}"; fi
+  rmdir "$out.lock"
 }

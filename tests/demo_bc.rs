@@ -138,6 +138,26 @@ fn params(m: &Maddpg) -> Vec<Vec<f32>> {
         .collect()
 }
 
+/// The mean over `b`'s 16 demonstration rows and the 3 chasers of `f(chaser's action)`.
+fn on_demos(m: &Maddpg, b: &Batch, f: impl Fn(&[f32]) -> f32) -> f32 {
+    let mut sum = 0.0;
+    for r in 64..80 {
+        let a = m
+            .act(&b.obs[r * common::OBS..(r + 1) * common::OBS])
+            .unwrap();
+        sum += a.chunks_exact(2).map(&f).sum::<f32>();
+    }
+    sum / 48.0
+}
+
+/// 200 update rounds on `b` for both learners.
+fn train_both(plain: &mut Maddpg, bc: &mut Maddpg, b: &Batch) {
+    for _ in 0..200 {
+        plain.update_fast(b, &mut Rng::new(1)).unwrap();
+        bc.update_fast(b, &mut Rng::new(1)).unwrap();
+    }
+}
+
 #[test]
 fn the_q_filter_drops_demonstrations_the_critic_values_below_the_actor() {
     // Q_i = a_i,x and every demonstration took a_x = -1, below any tanh output: the filter
@@ -157,22 +177,10 @@ fn accepted_demonstrations_pull_the_actors_towards_them() {
     // a_x = +1 is above every tanh output, so every row passes the filter. Q does not depend
     // on a_y, so only imitation moves a_y towards the demonstrations' 0.8.
     let b = batch_with_demos(1.0, 0.8);
-    let gap = |m: &Maddpg| {
-        let mut sum = 0.0;
-        for r in 64..80 {
-            let a = m
-                .act(&b.obs[r * common::OBS..(r + 1) * common::OBS])
-                .unwrap();
-            sum += (0..3).map(|i| (a[2 * i + 1] - 0.8).abs()).sum::<f32>();
-        }
-        sum / 48.0
-    };
+    let gap = |m: &Maddpg| on_demos(m, &b, |a| (a[1] - 0.8).abs());
     let (mut plain, mut bc) = (learner(0.0), learner(10.0));
     let before = gap(&bc);
-    for _ in 0..200 {
-        plain.update_fast(&b, &mut Rng::new(1)).unwrap();
-        bc.update_fast(&b, &mut Rng::new(1)).unwrap();
-    }
+    train_both(&mut plain, &mut bc, &b);
     let (after_plain, after_bc) = (gap(&plain), gap(&bc));
     assert!(
         after_bc < 0.2 * before && after_bc < 0.2 * after_plain,
@@ -186,22 +194,10 @@ fn without_the_q_filter_every_demonstration_is_imitated() {
     // The rows the filter rejects above (a_x = -1 against Q_i = a_i,x): without it the actors
     // move towards them, against the critic, while the plain learner climbs Q.
     let b = batch_with_demos(-1.0, 0.8);
-    let mean_ax = |m: &Maddpg| {
-        let mut sum = 0.0;
-        for r in 64..80 {
-            let a = m
-                .act(&b.obs[r * common::OBS..(r + 1) * common::OBS])
-                .unwrap();
-            sum += (0..3).map(|i| a[2 * i]).sum::<f32>();
-        }
-        sum / 48.0
-    };
+    let mean_ax = |m: &Maddpg| on_demos(m, &b, |a| a[0]);
     let (mut plain, mut bc) = (learner(0.0), learner_with(10.0, false));
     let before = mean_ax(&bc);
-    for _ in 0..200 {
-        plain.update_fast(&b, &mut Rng::new(1)).unwrap();
-        bc.update_fast(&b, &mut Rng::new(1)).unwrap();
-    }
+    train_both(&mut plain, &mut bc, &b);
     let (after_plain, after_bc) = (mean_ax(&plain), mean_ax(&bc));
     assert!(
         after_bc < -0.5 && after_plain > before,

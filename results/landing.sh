@@ -84,3 +84,7 @@ for ex in random fixed1 fixed2; do run report-ramp0-$ex $ex 11-20 $A $BS $R0; do
 run ramp0-all-fixed2 fixed2 1-10 $A $BS $R0
 # ... and the individual reward with it on fixed1 (MADDPG, tuning seeds)
 run ramp0-ind-fixed1 fixed1 1-10 maddpg $BS $R0 --set reward.mode=individual
+# Last probes on top of eq. 15 from the first episode (MADDPG, random starts, tuning seeds):
+# the one cloning change that helped at the handover (demo_noise 0.3), and wider networks
+run ramp0-dn03-random random 1-10 maddpg $BS $R0 --set train.demo_noise=0.3
+run ramp0-h128-random random 1-10 maddpg $BS $R0 --set train.hidden=128

@@ -12,7 +12,7 @@ use plotters::prelude::*;
 
 use super::figures::{font, plot_err};
 use crate::error::{Error, Result};
-use crate::frame::{entity_kinds, entity_offset, frame_len, header_offset};
+use crate::frame::{entity_kinds, entity_offset, frame_len, header_offset, FRAME_HEADER};
 use crate::world::Team;
 
 /// Chasers in three colours that are not the algorithms' (the figure shows one team).
@@ -149,18 +149,23 @@ pub fn write(
     Ok(vec![svg, png, csv])
 }
 
-/// The frames as CSV, one row per step: step, searched_mask, fear_mask, terminated, then per
+/// The frames as CSV, one row per step: the frame's header but the episode (step,
+/// searched_mask, fear_mask, terminated), then per
 /// mover (`chaser1`.., `target`) x, y, heading and speed, and per chaser `dist_i` to the target.
 pub fn steps_csv(frames: &[f32], team: Team) -> String {
+    // A mover's columns, from the frame's entity fields (its radius never changes).
+    const MOVER: [&str; 4] = ["x", "y", "heading", "speed"];
     let len = frame_len(team);
-    let movers = team.chasers + 1;
+    let (movers, target) = (team.chasers + 1, team.chasers);
     let name = |e: usize| match e < team.chasers {
         true => format!("chaser{}", e + 1),
         false => "target".to_string(),
     };
-    let mut out = String::from("step,searched_mask,fear_mask,terminated");
+    // The frame's header fields but the episode (one episode per trajectory).
+    let head_fields = &FRAME_HEADER[1..];
+    let mut out = head_fields.join(",");
     for e in 0..movers {
-        for f in ["x", "y", "heading", "speed"] {
+        for f in MOVER {
             out += &format!(",{}_{f}", name(e));
         }
     }
@@ -170,22 +175,23 @@ pub fn steps_csv(frames: &[f32], team: Team) -> String {
     out.push('\n');
     let at = |fr: &[f32], e: usize, f: &str| fr[entity_offset(team, e, f).expect("a field")] as f64;
     for fr in frames.chunks_exact(len) {
-        let head = |f: &str| fr[header_offset(f).expect("a header field")];
-        out += &format!(
-            "{},{},{},{}",
-            head("step"),
-            head("searched_mask"),
-            head("fear_mask"),
-            head("terminated")
-        );
+        let head = |f: &str| fr[header_offset(f).expect("a header field")].to_string();
+        out += &head_fields
+            .iter()
+            .map(|f| head(f))
+            .collect::<Vec<_>>()
+            .join(",");
         for e in 0..movers {
-            for f in ["x", "y", "heading", "speed"] {
+            for f in MOVER {
                 out += &format!(",{:.5}", at(fr, e, f));
             }
         }
-        let t = team.chasers;
         for i in 0..team.chasers {
-            let d = (at(fr, i, "x") - at(fr, t, "x")).hypot(at(fr, i, "y") - at(fr, t, "y"));
+            let (dx, dy) = (
+                at(fr, i, "x") - at(fr, target, "x"),
+                at(fr, i, "y") - at(fr, target, "y"),
+            );
+            let d = dx.hypot(dy);
             out += &format!(",{d:.5}");
         }
         out.push('\n');

@@ -1,6 +1,7 @@
 //! The learning layer: networks and their hand-written passes, Adam, the replay buffer, MADDPG's
-//! update, the curiosity module, the learned target, reward shaping, the training loop, checkpoints, snapshots
-//! and the per-episode metric rows. It reads the environment layer, never the other way round.
+//! update, the curiosity module, the learned target, reward shaping, the training loop,
+//! checkpoints, snapshots and the per-episode metric rows. It reads the environment layer,
+//! never the other way round.
 
 pub mod adam;
 pub mod checkpoint;

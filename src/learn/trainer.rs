@@ -302,7 +302,8 @@ impl Trainer {
             }
             None => None,
         };
-        let before = self.target_distances();
+        // train.approach_shaping needs the distances before the step; nothing else does.
+        let before = (self.cfg.train.approach_shaping > 0.0).then(|| self.target_distances());
         let out = self.sc.step(&actions, target_act, &mut self.rng);
         self.last = Some(out);
         if let (Some(prey), Some(a)) = (self.prey.as_mut(), target_act) {
@@ -338,7 +339,10 @@ impl Trainer {
         } else {
             (ext, env)
         };
-        let ext = self.shaped(ext, &before, &out);
+        let ext = match before {
+            Some(before) => self.shaped(ext, &before, &out),
+            None => ext,
+        };
 
         let relabel = self.cfg.train.algorithm == Algorithm::MaddpgE
             && self.cfg.emotion.timing == Timing::Relabel;
@@ -408,10 +412,8 @@ impl Trainer {
     /// `ext` plus `train.approach_shaping`'s potential-based term (`src/learn/shaping.rs`).
     fn shaped(&self, mut ext: Vec<f64>, before: &[f64], out: &StepOutcome) -> Vec<f64> {
         let (k, gamma) = (self.cfg.train.approach_shaping, self.cfg.train.gamma);
-        if k > 0.0 {
-            for (i, e) in ext.iter_mut().enumerate() {
-                *e += approach(k, gamma, before[i], out.distance[i], out.terminated);
-            }
+        for (i, e) in ext.iter_mut().enumerate() {
+            *e += approach(k, gamma, before[i], out.distance[i], out.terminated);
         }
         ext
     }

@@ -249,6 +249,16 @@ pub struct TrainConfig {
     /// closed, the aim included. Not in the logged or evaluated returns. 0 (both presets) is
     /// the paper's: no shaping (README "Who lands").
     pub approach_shaping: f64,
+    /// DAgger's relabelling (Ross, Gordon and Bagnell 2011) as a cloning term on the actors'
+    /// own states: every stored transition also holds the `demo_policy` script's noiseless
+    /// action for the state it starts from (the script sees the world; the label is its
+    /// action there), and on every batch row chaser i's actor loss adds
+    /// `dagger * |mu_i(o_i) - label_i|^2` (the mean over the rows), Q-filtered as `demo_bc` is
+    /// when `demo_q_filter` holds: only where `Q_i(o, a_-i, label_i) > Q_i(o, a_-i, mu_i(o_i))`.
+    /// Where `demo_bc` clones the script on the script's states, this clones it on the states
+    /// the actors reach, the remedy for compounding errors (README "Who lands"). Needs
+    /// `engine = fast`; 0 (both presets) is the paper's: no imitation.
+    pub dagger: f64,
     /// The curiosity module of `maddpg-icm`.
     pub icm: IcmConfig,
 }
@@ -290,6 +300,7 @@ impl Default for TrainConfig {
             penalty_ramp: 0,
             success_ramp: 0,
             approach_shaping: 0.0,
+            dagger: 0.0,
             icm: IcmConfig::default(),
         }
     }
@@ -1126,6 +1137,14 @@ impl Config {
                 ),
             );
         }
+        c.range("train.dagger", t.dagger, 0.0, 1e3, false);
+        c.require(
+            t.dagger == 0.0 || t.engine == Engine::Fast,
+            format!(
+                "train.dagger = {} imitates the script's labels: it needs train.engine = fast",
+                t.dagger
+            ),
+        );
         c.count("train.penalty_ramp", t.penalty_ramp, 0, t.episodes);
         c.count("train.success_ramp", t.success_ramp, 0, t.episodes);
         c.range(

@@ -2,7 +2,9 @@
 //! Nair et al. 2018): the replay keeps the demonstrations when its ring wraps and samples them
 //! apart; where the critic values the demonstrated action below the actor's, the term does
 //! nothing (bit for bit); where it values it above, the actors move towards it; a run with
-//! demonstrations resumes exactly; and the config names what the term needs.
+//! demonstrations resumes exactly; and the config names what the term needs. The same for
+//! DAgger's labels (`train.dagger`, Ross et al. 2011): every stored step carries the script's
+//! action for its state, which is what drove the world in a noiseless demonstration.
 
 mod common;
 
@@ -120,8 +122,13 @@ fn learner(demo_bc: f64) -> Maddpg {
 }
 
 fn learner_with(demo_bc: f64, demo_q_filter: bool) -> Maddpg {
+    learner_full(demo_bc, 0.0, demo_q_filter)
+}
+
+fn learner_full(demo_bc: f64, dagger: f64, demo_q_filter: bool) -> Maddpg {
     let cfg = TrainConfig {
         demo_bc,
+        dagger,
         demo_q_filter,
         critic_lr: 1e-9,
         ..TrainConfig::default()
@@ -148,6 +155,25 @@ fn on_demos(m: &Maddpg, b: &Batch, f: impl Fn(&[f32]) -> f32) -> f32 {
         sum += a.chunks_exact(2).map(&f).sum::<f32>();
     }
     sum / 48.0
+}
+
+/// 64 random rows, each labelled with `(ax, ay)` for every chaser (`train.dagger`).
+fn batch_with_labels(ax: f32, ay: f32) -> Batch {
+    let mut b = common::random_batch(64, 11, 3);
+    b.label = [ax, ay].repeat(64 * 3);
+    b
+}
+
+/// The mean over all of `b`'s rows and the 3 chasers of `f(chaser's action)`.
+fn on_rows(m: &Maddpg, b: &Batch, f: impl Fn(&[f32]) -> f32) -> f32 {
+    let mut sum = 0.0;
+    for r in 0..b.size {
+        let a = m
+            .act(&b.obs[r * common::OBS..(r + 1) * common::OBS])
+            .unwrap();
+        sum += a.chunks_exact(2).map(&f).sum::<f32>();
+    }
+    sum / (3 * b.size) as f32
 }
 
 /// 200 update rounds on `b` for both learners.
@@ -206,6 +232,51 @@ fn without_the_q_filter_every_demonstration_is_imitated() {
     );
 }
 
+#[test]
+fn the_q_filter_drops_labels_the_critic_values_below_the_actor() {
+    // As for demonstrations: labels a_x = -1 against Q_i = a_i,x are all rejected.
+    let b = batch_with_labels(-1.0, 0.8);
+    let (mut plain, mut dg) = (learner(0.0), learner_full(0.0, 10.0, true));
+    for _ in 0..5 {
+        let lp = plain.update_fast(&b, &mut Rng::new(1)).unwrap();
+        let ld = dg.update_fast(&b, &mut Rng::new(1)).unwrap();
+        assert_eq!(lp.actor, ld.actor);
+    }
+    assert_eq!(params(&plain), params(&dg));
+}
+
+#[test]
+fn accepted_labels_pull_the_actors_towards_them_on_every_row() {
+    // a_x = +1 passes the filter on every row; only the label term moves a_y towards 0.8.
+    let b = batch_with_labels(1.0, 0.8);
+    let gap = |m: &Maddpg| on_rows(m, &b, |a| (a[1] - 0.8).abs());
+    let (mut plain, mut dg) = (learner(0.0), learner_full(0.0, 10.0, true));
+    let before = gap(&dg);
+    train_both(&mut plain, &mut dg, &b);
+    let (after_plain, after_dg) = (gap(&plain), gap(&dg));
+    assert!(
+        after_dg < 0.2 * before && after_dg < 0.2 * after_plain,
+        "mean |a_y - 0.8| over the rows: {before} at the start, {after_dg} with the labels, \
+         {after_plain} without"
+    );
+    // Without the filter the rejected labels (a_x = -1) are imitated, against the critic.
+    let b = batch_with_labels(-1.0, 0.8);
+    let (mut plain, mut dg) = (learner(0.0), learner_full(0.0, 10.0, false));
+    train_both(&mut plain, &mut dg, &b);
+    let ax = on_rows(&dg, &b, |a| a[0]);
+    assert!(ax < -0.5, "mean a_x {ax}: the labels' -1 was not imitated");
+}
+
+#[test]
+fn a_batch_without_labels_leaves_the_dagger_term_out() {
+    // A learner configured with train.dagger but fed rows from a plain buffer updates as one
+    // without it, bit for bit (the term needs the rows' labels).
+    let b = common::random_batch(64, 11, 3);
+    let (mut plain, mut dg) = (learner(0.0), learner_full(0.0, 10.0, false));
+    train_both(&mut plain, &mut dg, &b);
+    assert_eq!(params(&plain), params(&dg));
+}
+
 /// MADDPG on random starts whose first 20 episodes are the encircling script's, imitated.
 fn demo_config() -> Config {
     let mut cfg = Config::preset("browser").unwrap();
@@ -234,6 +305,80 @@ fn a_run_with_demonstrations_resumes_exactly() {
     assert_eq!(steps[25..], rest[..]);
     assert_eq!(records, resumed_records);
     assert!(straight.snapshot_parts().unwrap().state.replay_kept > 0);
+}
+
+#[test]
+fn a_run_with_labels_resumes_exactly() {
+    let mut cfg = demo_config();
+    cfg.train.dagger = 1.0;
+    let mut straight = Trainer::new(cfg.clone()).unwrap();
+    let (steps, records) = common::run_to_end(&mut straight);
+    let mut first = Trainer::new(cfg).unwrap();
+    for _ in 0..25 {
+        first.run_episode().unwrap();
+    }
+    let mut resumed = Trainer::restore(&first.snapshot().unwrap()).unwrap();
+    let (rest, resumed_records) = common::run_to_end(&mut resumed);
+    assert_eq!(steps[25..], rest[..]);
+    assert_eq!(records, resumed_records);
+    assert_eq!(
+        records[0].len(),
+        2 * common::OBS + 6 + 3 + 1 + 6,
+        "a label per record"
+    );
+}
+
+#[test]
+fn each_stored_step_is_labelled_with_the_scripts_action_for_its_state() {
+    // No noise anywhere: the demonstrations' stored actions are the script's, so their labels
+    // equal them; in the actors' episodes the label is what the script would do in the state
+    // the step starts from (read off the scenario before the step), not what the actors did.
+    let mut cfg = demo_config();
+    cfg.train.dagger = 1.0;
+    (cfg.train.demo_episodes, cfg.train.episodes) = (2, 3);
+    (cfg.train.noise_start, cfg.train.noise_end) = (0.0, 0.0);
+    cfg.task.evade.noise = 0.0;
+    cfg.train.learning_starts = 1_000_000;
+    let mut tr = Trainer::new(cfg).unwrap();
+    tr.run_episode().unwrap();
+    tr.run_episode().unwrap();
+    let demo_steps = tr.snapshot_parts().unwrap().state.replay_next;
+    // want[k]: the script's actions in the state before step k of the third episode; the
+    // first is skipped below, since that episode's reset happens inside the first run(1).
+    let mut want = Vec::new();
+    while !tr.finished() {
+        want.push(Policy::Encircle.actions(tr.scenario()));
+        tr.run(1).unwrap();
+    }
+    let parts = tr.snapshot_parts().unwrap();
+    let (data, len) = parts.replay;
+    let records: Vec<&[f32]> = data.chunks_exact(len).collect();
+    let (act, label) = (common::OBS, len - 6);
+    for r in &records[..demo_steps] {
+        assert_eq!(
+            r[act..act + 6],
+            r[label..],
+            "a demonstration's label is its action"
+        );
+    }
+    let mut differs = false;
+    for (k, (r, w)) in records[demo_steps + 1..].iter().zip(&want[1..]).enumerate() {
+        for (i, a) in w.iter().enumerate() {
+            for c in 0..2 {
+                assert_eq!(
+                    r[label + 2 * i + c],
+                    a[c] as f32,
+                    "step {}: chaser {i}",
+                    k + 1
+                );
+            }
+        }
+        differs |= r[act..act + 6] != r[label..];
+    }
+    assert!(
+        differs,
+        "the actors did what the script would: the test tells nothing"
+    );
 }
 
 #[test]
@@ -284,6 +429,21 @@ fn the_config_names_what_imitation_needs() {
     let err = cfg.validate().unwrap_err().to_string();
     assert!(
         err.contains("train.demo_episodes = 20 of up to task.episode_len = 50 steps must fit below train.replay_capacity = 900"),
+        "{err}"
+    );
+    let mut cfg = demo_config();
+    cfg.train.dagger = 2.0;
+    cfg.train.engine = maddpg_e::config::Engine::Candle;
+    cfg.train.demo_bc = 0.0;
+    let err = cfg.validate().unwrap_err().to_string();
+    assert!(
+        err.contains("train.dagger = 2 imitates the script's labels: it needs train.engine = fast"),
+        "{err}"
+    );
+    cfg.train.dagger = -1.0;
+    let err = cfg.validate().unwrap_err().to_string();
+    assert!(
+        err.contains("train.dagger = -1 is outside [0, 1000]"),
         "{err}"
     );
 }

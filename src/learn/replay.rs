@@ -4,7 +4,9 @@
 //! for `N` chasers with observations of `OBS` floats ([`crate::obs::obs_dim`]). `terminated` is
 //! 1.0 or 0.0, except for an m-step return (`train.n_step`), where it is
 //! `1 - gamma^(m-1) (1 - terminated)`: the update's `gamma (1 - terminated) Q'` is then the
-//! `gamma^m (1 - terminated) Q'` of that return, with no field added.
+//! `gamma^m (1 - terminated) Q'` of that return, with no field added. A buffer made
+//! [`Replay::with_labels`] appends `label [N * 2]` to every record: the script's action for the
+//! record's state (`train.dagger`), which the actors imitate.
 //! No tensor is made per transition: a sample gathers rows into one contiguous [`Batch`], which
 //! becomes a handful of tensors per update. Memory grows with use up to the capacity.
 //!
@@ -52,6 +54,8 @@ pub struct Batch {
     pub rew: Vec<f32>,
     pub next_obs: Vec<f32>,
     pub terminated: Vec<f32>,
+    /// `label [B, N * 2]` from a buffer made [`Replay::with_labels`]; empty otherwise.
+    pub label: Vec<f32>,
 }
 
 impl Batch {
@@ -73,6 +77,8 @@ pub struct Replay {
     chasers: usize,
     obs_all: usize,
     act_all: usize,
+    /// Floats of a record's label: `act_all` with labels, else 0.
+    lab_all: usize,
     /// Floats per record.
     rec: usize,
     /// Records `0..keep` are never overwritten: the demonstrations ([`Replay::protect`]).
@@ -97,9 +103,36 @@ impl Replay {
             chasers: n,
             obs_all,
             act_all,
+            lab_all: 0,
             rec: 2 * obs_all + act_all + n + 1,
             keep: 0,
         }
+    }
+
+    /// An empty buffer as [`Replay::new`] whose records also hold a label: a joint action
+    /// (`train.dagger`: the script's action for the record's state), stored by
+    /// [`Replay::push_labelled`] and sampled into [`Batch::label`].
+    ///
+    /// ```
+    /// use maddpg_e::replay::{Replay, Transition};
+    /// use maddpg_e::rng::Rng;
+    /// use maddpg_e::world::Team;
+    /// let mut rb = Replay::with_labels(4, Team::default());
+    /// let t = Transition { obs: &[0.0; 54], act: &[0.0; 6], rew: &[1.0; 3], next_obs: &[0.0; 54], terminated: false };
+    /// rb.push_labelled(&t, 0.0, &[0.5; 6]);
+    /// assert_eq!(rb.record_len(), 2 * 54 + 6 + 3 + 1 + 6);
+    /// assert_eq!(rb.sample(2, &mut Rng::new(0)).label, vec![0.5; 12]);
+    /// ```
+    pub fn with_labels(capacity: usize, team: Team) -> Replay {
+        let mut rb = Replay::new(capacity, team);
+        rb.lab_all = rb.act_all;
+        rb.rec += rb.lab_all;
+        rb
+    }
+
+    /// Whether records hold a label ([`Replay::with_labels`]).
+    pub fn labelled(&self) -> bool {
+        self.lab_all > 0
     }
 
     /// Transitions held.
@@ -178,7 +211,14 @@ impl Replay {
 
     /// Stores `t` with `mask` in its `terminated` slot (an m-step return's; see the module).
     pub fn push_masked(&mut self, t: &Transition, mask: f32) {
+        self.push_labelled(t, mask, &[]);
+    }
+
+    /// Stores `t` with `mask` in its `terminated` slot and `label` after it; `label` holds a
+    /// joint action in a buffer [`Replay::with_labels`], nothing in any other.
+    pub fn push_labelled(&mut self, t: &Transition, mask: f32, label: &[f32]) {
         let (n, obs_all, act_all, len) = (self.chasers, self.obs_all, self.act_all, self.rec);
+        assert_eq!(label.len(), self.lab_all, "label size");
         debug_assert_eq!(t.obs.len(), obs_all);
         debug_assert_eq!(t.act.len(), act_all);
         debug_assert_eq!(t.rew.len(), n);
@@ -196,6 +236,7 @@ impl Replay {
         r.copy_from_slice(t.rew);
         no.copy_from_slice(t.next_obs);
         d[0] = mask;
+        d[1..].copy_from_slice(label);
         self.next = if self.next + 1 >= self.capacity {
             self.keep
         } else {
@@ -216,6 +257,7 @@ impl Replay {
             rew: Vec::with_capacity(size * n),
             next_obs: Vec::with_capacity(size * obs_all),
             terminated: Vec::with_capacity(size),
+            label: Vec::with_capacity(size * self.lab_all),
         };
         self.draw(&mut b, size, self.len, rng);
         b
@@ -245,6 +287,7 @@ impl Replay {
             b.rew.extend_from_slice(r);
             b.next_obs.extend_from_slice(no);
             b.terminated.push(d[0]);
+            b.label.extend_from_slice(&d[1..]);
         }
         b.size += size;
     }

@@ -36,10 +36,21 @@ use crate::scripted::Policy;
 use crate::shaping::approach;
 use crate::world::MAX_MOVERS;
 
+/// The replay buffer `cfg` trains from: with labels for `train.dagger`.
+fn empty_replay(cfg: &Config) -> Replay {
+    let (capacity, team) = (cfg.train.replay_capacity, cfg.world.team());
+    match cfg.train.dagger > 0.0 {
+        true => Replay::with_labels(capacity, team),
+        false => Replay::new(capacity, team),
+    }
+}
+
 /// A transition of the running episode, kept aside until C_m is known (`relabel` timing).
 struct Pending {
     obs: Vec<f32>,
     act: Vec<f32>,
+    /// The script's action for `obs` (`train.dagger`); empty without.
+    label: Vec<f32>,
     next: Vec<f32>,
     ext: Vec<f64>,
     env: Vec<f64>,
@@ -125,7 +136,7 @@ impl Trainer {
         );
         let mut tr = Trainer {
             sc: Scenario::new(&cfg),
-            replay: Replay::new(cfg.train.replay_capacity, team),
+            replay: empty_replay(&cfg),
             rng,
             agents,
             icm,
@@ -267,15 +278,25 @@ impl Trainer {
         let demo = self.episode < self.cfg.train.demo_episodes;
         // train.demo_noise scales the noise of the demonstration episodes.
         let sigma = self.sums.sigma * if demo { self.cfg.train.demo_noise } else { 1.0 };
-        let mut act = if demo {
+        // train.dagger: the script's action for this state, stored as the step's label.
+        let script = (demo || self.replay.labelled()).then(|| {
             let script = match self.cfg.train.demo_policy {
                 DemoPolicy::Encircle => Policy::Encircle,
                 DemoPolicy::Nearest => Policy::Nearest,
             };
             let acts = script.actions(&self.sc);
-            acts.iter().flatten().map(|&a| a as f32).collect()
-        } else {
-            self.agents.act(&self.obs)?
+            acts.iter()
+                .flatten()
+                .map(|&a| a as f32)
+                .collect::<Vec<f32>>()
+        });
+        let label = match (self.replay.labelled(), &script) {
+            (true, Some(s)) => s.clone(),
+            _ => Vec::new(),
+        };
+        let mut act = match script {
+            Some(acts) if demo => acts,
+            _ => self.agents.act(&self.obs)?,
         };
         let rho = self.cfg.train.noise_corr;
         if rho == 0.0 {
@@ -364,19 +385,22 @@ impl Trainer {
             // Stored now: one-step returns whose reward is known.
             Some(intrinsic) if self.cfg.train.n_step == 1 => {
                 let rew = self.critic_rewards(&ext, &intrinsic);
-                self.replay.push(&Transition {
+                let t = Transition {
                     obs: &self.obs,
                     act: &act,
                     rew: &rew,
                     next_obs: &next,
                     terminated: out.terminated,
-                });
+                };
+                self.replay
+                    .push_labelled(&t, out.terminated as u8 as f32, &label);
             }
             // Kept aside to the episode's end: C_m is known only then, and an n-step return
             // needs the steps after it.
             intrinsic => self.pending.push(Pending {
                 obs: self.obs.clone(),
                 act: act.clone(),
+                label,
                 next: next.clone(),
                 ext,
                 env,
@@ -452,7 +476,7 @@ impl Trainer {
                 (sum.iter().map(|&x| x as f32).collect(), mask as f32)
             };
             let p = &pending[t];
-            self.replay.push_masked(
+            self.replay.push_labelled(
                 &Transition {
                     obs: &p.obs,
                     act: &p.act,
@@ -461,6 +485,7 @@ impl Trainer {
                     terminated: last.terminated,
                 },
                 mask,
+                &p.label,
             );
         }
     }
@@ -733,12 +758,8 @@ impl Trainer {
             })?;
             prey.restore_replay(data, st.prey_replay_next)?;
         }
-        tr.replay = Replay::from_raw(
-            Replay::new(tr.cfg.train.replay_capacity, tr.cfg.world.team()),
-            snap.replay,
-            st.replay_next,
-        )?
-        .with_kept(st.replay_kept)?;
+        tr.replay = Replay::from_raw(empty_replay(&tr.cfg), snap.replay, st.replay_next)?
+            .with_kept(st.replay_kept)?;
         tr.rng = Rng::from_state(&st.rng);
         tr.emotion.restore(&st.emotion);
         tr.episode = st.episode;

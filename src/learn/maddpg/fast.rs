@@ -209,6 +209,12 @@ impl Maddpg {
         let reg = self.cfg.actor_reg as f32;
         let bc = self.cfg.demo_bc as f32;
         let mut bc_sum = 0f64;
+        // train.dagger: every row's label is the script's action for its state.
+        let dg = match b.label.is_empty() {
+            true => 0.0,
+            false => self.cfg.dagger as f32,
+        };
+        let mut dagger_sum = 0f64;
         let (mut q_mu_sum, mut pre_sq) = (0f64, 0f64);
         let mut joint = s.take_any(bs * ci);
         joint.copy_from_slice(&cur_in);
@@ -270,6 +276,42 @@ impl Maddpg {
                 }
                 s.recycle(qd);
             }
+            if dg > 0.0 {
+                // DAgger (Ross et al. 2011): + dagger * |mu_i(o_i) - label_i|^2 (mean over the
+                // rows), Q-filtered with train.demo_q_filter: where Q_i(o, a_-i, label_i) >
+                // Q_i(o, a_-i, mu_i(o_i)). `joint` holds the stored actions again here.
+                let label = |r: usize, k: usize| b.label[r * ja + i * ACT_DIM + k];
+                let q_label = self.cfg.demo_q_filter.then(|| {
+                    for r in 0..bs {
+                        for k in 0..ACT_DIM {
+                            joint[slot(r, i, k)] = label(r, k);
+                        }
+                    }
+                    let q_l = forward(&critic, i, rows(&joint, ci), bs, &mut s);
+                    for r in 0..bs {
+                        for k in 0..ACT_DIM {
+                            joint[slot(r, i, k)] = cur_in[slot(r, i, k)];
+                        }
+                    }
+                    q_l
+                });
+                for r in 0..bs {
+                    if let Some(ql) = &q_label {
+                        if ql.output()[r] <= q.output()[r] {
+                            continue;
+                        }
+                    }
+                    for k in 0..ACT_DIM {
+                        let th = pre[r * ACT_DIM + k].tanh();
+                        let e = th - label(r, k);
+                        dagger_sum += (e * e) as f64;
+                        d_pre[r * ACT_DIM + k] += dg * 2.0 * e * (1.0 - th * th) / bs as f32;
+                    }
+                }
+                if let Some(ql) = q_label {
+                    s.recycle(ql);
+                }
+            }
             s.recycle(q);
             let (g, _) = backward(
                 &actor,
@@ -304,7 +346,8 @@ impl Maddpg {
         }
         let actor = -q_mu_sum / n_b
             + self.cfg.actor_reg * pre_sq / (n_b * ACT_DIM as f64)
-            + self.cfg.demo_bc * bc_sum / (n * b.demo.max(1)) as f64;
+            + self.cfg.demo_bc * bc_sum / (n * b.demo.max(1)) as f64
+            + dg as f64 * dagger_sum / n_b;
         self.last_actor = (actor, actor_grad);
         Ok(losses(self.last_actor))
     }

@@ -1,0 +1,21 @@
+#!/usr/bin/env bash
+# The runs of the README's "DAgger: the script's labels on the actors' own states" (2026-12-18,
+# sixth sitting): the frozen configuration (C D BS in results/lib.sh) with eq. 15 from the first
+# episode (R0, kept in "Eq. 15 from the first episode") and `train.dagger = W` on top, on the
+# tuning seeds 1-10 first (results/dagger-NAME), then, frozen, on the report seeds 11-20
+# (results/report-dagger-NAME). Each comparison runs in OUT/NAME and resumes there if it was
+# interrupted; copy its small files into results/ (no episodes.csv, no networks).
+#
+# Usage (from the repository root, after `cargo build --release --bin maddpg-e`):
+#   OUT=runs/t22 results/dagger.sh               # all, in this order; finished ones are skipped
+#   results/dagger.sh shares DIR                 # team catch share of every run in DIR
+set -euo pipefail
+OUT=${OUT:-runs/dagger}
+. "$(dirname "$0")/lib.sh"
+if [ "${1:-}" = shares ]; then shares "$2"; exit; fi
+R0="--set train.success_ramp=0"
+
+# MADDPG, tuning seeds, random starts: how heavy a label term, with and without the Q-filter
+run w10-random random 1-10 maddpg $BS $R0 --set train.dagger=10
+run w100-random random 1-10 maddpg $BS $R0 --set train.dagger=100
+run w100-noqf-random random 1-10 maddpg $BS $R0 --set train.dagger=100 --set train.demo_q_filter=false

@@ -19,3 +19,16 @@ R0="--set train.success_ramp=0"
 run w10-random random 1-10 maddpg $BS $R0 --set train.dagger=10
 run w100-random random 1-10 maddpg $BS $R0 --set train.dagger=100
 run w100-noqf-random random 1-10 maddpg $BS $R0 --set train.dagger=100 --set train.demo_q_filter=false
+run w1000-random random 1-10 maddpg $BS $R0 --set train.dagger=1000
+run w100-fixed1 fixed1 1-10 maddpg $BS $R0 --set train.dagger=100
+# Kept on the tuning seeds (MADDPG: fixed1 39.5 -> 91.5 %, random 25.5 -> 29.9 %): the other
+# two algorithms on the tuning seeds, then all three, frozen, on the report seeds 11-20
+W="--set train.dagger=100"
+run w100-ei-fixed1 fixed1 1-10 maddpg-e,maddpg-icm $BS $R0 $W
+run w100-ei-random random 1-10 maddpg-e,maddpg-icm $BS $R0 $W
+for ex in fixed1 random fixed2; do run report-w100-$ex $ex 11-20 $A $BS $R0 $W; done
+run w100-all-fixed2 fixed2 1-10 $A $BS $R0 $W
+# The nearest script as the labeller (it clones: results/bc-probe), MADDPG, tuning seeds
+N="--set train.demo_policy=nearest"
+run w100-near-random random 1-10 maddpg $BS $R0 $W $N
+run w100-near-noqf-random random 1-10 maddpg $BS $R0 $W $N --set train.demo_q_filter=false

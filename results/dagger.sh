@@ -32,3 +32,19 @@ run w100-all-fixed2 fixed2 1-10 $A $BS $R0 $W
 N="--set train.demo_policy=nearest"
 run w100-near-random random 1-10 maddpg $BS $R0 $W $N
 run w100-near-noqf-random random 1-10 maddpg $BS $R0 $W $N --set train.demo_q_filter=false
+# ... without the Q-filter (MADDPG random 29.9 -> 60.5 % with the nearest labels): the other two
+# algorithms on random starts and all three on fixed1, tuning seeds
+NQ="$W $N --set train.demo_q_filter=false"
+run near-noqf-ei-random random 1-10 maddpg-e,maddpg-icm $BS $R0 $NQ
+run near-noqf-all-fixed1 fixed1 1-10 $A $BS $R0 $NQ
+# Kept on the tuning seeds (random: 60.6, 62.4, 60.5 % for MADDPG-E, MADDPG-ICM, MADDPG against
+# 27.6, 28.0, 29.9; fixed1 mean of the three 89.7 % against 81.4): all three, frozen, on the
+# report seeds 11-20, and fixed2 on the tuning seeds
+for ex in random fixed1 fixed2; do run report-near-noqf-$ex $ex 11-20 $A $BS $R0 $NQ; done
+run near-noqf-all-fixed2 fixed2 1-10 $A $BS $R0 $NQ
+# The close script as the labeller (a team catch, but a clone of 30 %: results/bc-probe),
+# MADDPG, tuning seeds, everywhere and Q-filtered
+CL="$W --set train.demo_policy=close"
+run close-noqf-random random 1-10 maddpg $BS $R0 $CL --set train.demo_q_filter=false
+run close-noqf-fixed1 fixed1 1-10 maddpg $BS $R0 $CL --set train.demo_q_filter=false
+run close-random random 1-10 maddpg $BS $R0 $CL

@@ -205,9 +205,11 @@ pub struct TrainConfig {
     /// exploration noise, and stored like any other; the actors act from the next one on. 0
     /// (both presets) is the paper's: no demonstrations.
     pub demo_episodes: usize,
-    /// Which scripted team drives the demonstrations: `encircle` (the default, the paper's
-    /// encircling strategy) or `nearest` (the nearest chaser lands on the target, the others
-    /// stand clear; README "Who lands": it contains as often, and is a smoother map to clone).
+    /// Which scripted team drives the demonstrations and labels `dagger`'s steps: `encircle`
+    /// (the default, the paper's encircling strategy), `nearest` (the nearest chaser lands on
+    /// the target, the others stand clear; README "Who lands": it contains as often, and is a
+    /// smoother map to clone) or `close` (the nearest lands, the others hold a ring around the
+    /// target: `encircle` without the ring's forming; README "DAgger").
     pub demo_policy: DemoPolicy,
     /// The exploration noise of the demonstration episodes, as a multiple of the schedule's
     /// sigma: 1 (the default) adds the same noise as the actors get; 0 stores the script's
@@ -554,6 +556,9 @@ pub enum DemoPolicy {
     Encircle,
     /// Only the landing: the nearest goes in, the others stand clear.
     Nearest,
+    /// The encircling strategy's closing alone: the nearest goes in, the others take the
+    /// tighter ring around the target.
+    Close,
 }
 
 /// How a chaser observes where the target is (the `target_pos` and `target_seen` fields).

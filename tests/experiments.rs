@@ -515,7 +515,7 @@ fn eval_plays_a_scripted_team_and_refuses_bad_policies_in_one_line() {
     for (args, want) in [
         (
             vec!["eval", "--policy", "swarm"],
-            "--policy = swarm is not one of still, greedy, encircle, nearest",
+            "--policy = swarm is not one of still, greedy, encircle, nearest, close",
         ),
         (vec!["eval", "--experiment", "fixed1"], "--model"),
     ] {

@@ -92,6 +92,35 @@ fn encircle_closes_in_with_one_catcher_once_the_ring_is_formed() {
 }
 
 #[test]
+fn close_goes_in_at_once_where_encircle_would_still_form_its_ring() {
+    // The state of the first encircle test (a running target, chasers far off their stations):
+    // encircle sends all three to the ring; close sends the nearest in (chaser 0, tied with
+    // chaser 1 at 0.63: the first) and the two others to the tighter ring, 0.25 out, on the
+    // sides encircle assigns them.
+    let v = DVec2::new;
+    let mut sc = at(
+        [v(-0.6, 0.2), v(-0.6, -0.2), v(-0.7, 0.0)],
+        v(0.0, 0.0),
+        [0.0; 4],
+    );
+    sc.world.movers[3].speed = 1.0;
+    let (ring, none) = Policy::Encircle.goals(&sc);
+    assert_eq!(none, None);
+    let (goals, catcher) = Policy::Close.goals(&sc);
+    assert_eq!(catcher, Some(0));
+    assert_eq!(goals[0], v(0.0, 0.0));
+    for i in 1..3 {
+        assert!((goals[i].length() - 0.25).abs() < 1e-12, "{}", goals[i]);
+        assert!(
+            (goals[i].normalize() - ring[i].normalize()).length() < 1e-12,
+            "chaser {i} holds the side encircle gives it: {} against {}",
+            goals[i],
+            ring[i]
+        );
+    }
+}
+
+#[test]
 fn encircle_goes_in_on_a_standing_target_though_off_station() {
     // The evading target stops only when it sees no way out: the nearest chaser then goes in
     // at once, the others take the holding ring.
@@ -217,7 +246,7 @@ fn the_return_terms_add_up_and_r2_counts_the_obstacle_contacts() {
 fn unknown_policies_are_refused_by_name() {
     let err = Policy::parse("swarm").unwrap_err().to_string();
     assert!(
-        err.contains("--policy = swarm is not one of still, greedy, encircle, nearest"),
+        err.contains("--policy = swarm is not one of still, greedy, encircle, nearest, close"),
         "{err}"
     );
 }

@@ -14,7 +14,11 @@
 //!   chaser nearest the target goes in, aiming where the target will be and braking to land on
 //!   it, while the other two brake onto a tighter ring and keep clear of the catcher, so that it
 //!   overlaps no teammate (eq. 15 forbids it). Walls bound the stations (a station beyond a wall
-//!   is pulled inside: the wall closes that side), and chasers steer around obstacles.
+//!   is pulled inside: the wall closes that side), and chasers steer around obstacles;
+//! - `close`: `encircle`'s closing from the first step, without the ring's forming: the nearest
+//!   chaser goes in, the other two brake onto the tighter ring around the target and keep clear
+//!   of it. A team whose two holders end near the catch (a team catch, two chasers within 0.3)
+//!   with one switch fewer than `encircle` for a network to clone (README "DAgger").
 //!
 //! ```
 //! use maddpg_e::config::Config;
@@ -59,18 +63,20 @@ pub enum Policy {
     Greedy,
     Encircle,
     Nearest,
+    Close,
 }
 
 impl Policy {
-    /// Parses `still`, `greedy`, `encircle` or `nearest`.
+    /// Parses `still`, `greedy`, `encircle`, `nearest` or `close`.
     pub fn parse(name: &str) -> Result<Policy> {
         match name {
             "still" => Ok(Policy::Still),
             "greedy" => Ok(Policy::Greedy),
             "encircle" => Ok(Policy::Encircle),
             "nearest" => Ok(Policy::Nearest),
+            "close" => Ok(Policy::Close),
             other => Err(Error::Input(format!(
-                "--policy = {other} is not one of still, greedy, encircle, nearest"
+                "--policy = {other} is not one of still, greedy, encircle, nearest, close"
             ))),
         }
     }
@@ -81,7 +87,8 @@ impl Policy {
         match self {
             Policy::Still => (sc.world.chasers().iter().map(|m| m.pos).collect(), None),
             Policy::Greedy => (vec![sc.world.target().pos; n], None),
-            Policy::Encircle => encircle_goals(sc),
+            Policy::Encircle => encircle_goals(sc, false),
+            Policy::Close => encircle_goals(sc, true),
             Policy::Nearest => {
                 let t = sc.world.target().pos;
                 let nearest = (0..n)
@@ -161,8 +168,9 @@ fn braking_frac(sc: &Scenario, d: f64) -> f64 {
     (brake / spec.max_speed).min(1.0)
 }
 
-/// Where each chaser heads under `encircle`, and the catcher once the ring is formed.
-fn encircle_goals(sc: &Scenario) -> (Vec<DVec2>, Option<usize>) {
+/// Where each chaser heads under `encircle`, and the catcher once the ring is formed (from the
+/// first step when `closing`, the `close` script).
+fn encircle_goals(sc: &Scenario, closing: bool) -> (Vec<DVec2>, Option<usize>) {
     let w = &sc.world;
     let t = w.target().pos;
     let n = w.target_index();
@@ -183,7 +191,8 @@ fn encircle_goals(sc: &Scenario) -> (Vec<DVec2>, Option<usize>) {
     let order = best_assignment(&c, &ring);
     // The ring is formed when every chaser is at its station, or all are near, or the target
     // stands (an evading target stops only when it sees no way out).
-    let formed = (0..n).all(|i| c[i].distance(ring[order[i]]) <= IN_PLACE)
+    let formed = closing
+        || (0..n).all(|i| c[i].distance(ring[order[i]]) <= IN_PLACE)
         || c.iter().all(|p| p.distance(t) <= RING + IN_PLACE)
         || w.target().speed < STANDING;
     if !formed {

@@ -283,6 +283,7 @@ impl Trainer {
             let script = match self.cfg.train.demo_policy {
                 DemoPolicy::Encircle => Policy::Encircle,
                 DemoPolicy::Nearest => Policy::Nearest,
+                DemoPolicy::Close => Policy::Close,
             };
             let acts = script.actions(&self.sc);
             acts.iter()

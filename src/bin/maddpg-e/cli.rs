@@ -96,8 +96,9 @@ enum Command {
         #[arg(long, required_unless_present = "policy", conflicts_with = "policy")]
         model: Option<PathBuf>,
         /// A scripted team instead of a model: still (every chaser brakes and stands), greedy
-        /// (straight at the target), encircle, or nearest (the nearest chaser goes in, the
-        /// others stand).
+        /// (straight at the target), encircle, nearest (the nearest chaser goes in, the
+        /// others stand), or close (the nearest goes in, the others take a ring around the
+        /// target).
         #[arg(long)]
         policy: Option<String>,
         /// With --policy: the preset whose task is played (paper or browser).

@@ -84,11 +84,8 @@ fn main() {
         },
     )
     .unwrap();
-    let script = if std::env::var("NEAREST").is_ok() {
-        Policy::Nearest
-    } else {
-        Policy::Encircle
-    };
+    // POLICY=encircle (the default), nearest or close: the script cloned.
+    let script = Policy::parse(&std::env::var("POLICY").unwrap_or("encircle".into())).unwrap();
     let mut data_o: Vec<Vec<f32>> = vec![Vec::new(); n];
     let mut data_a: Vec<Vec<f32>> = vec![Vec::new(); n];
     let mut rng = Rng::new(5);

@@ -48,3 +48,12 @@ CL="$W --set train.demo_policy=close"
 run close-noqf-random random 1-10 maddpg $BS $R0 $CL --set train.demo_q_filter=false
 run close-noqf-fixed1 fixed1 1-10 maddpg $BS $R0 $CL --set train.demo_q_filter=false
 run close-random random 1-10 maddpg $BS $R0 $CL
+# The catcher flag (task.obs_catcher: 1 on the chaser nearest the target), MADDPG, tuning seeds:
+# the close labels (a team) and the nearest ones (kept above) with it
+F="--set task.obs_catcher=true"
+run flag-close-noqf-random random 1-10 maddpg $BS $R0 $CL --set train.demo_q_filter=false $F
+run flag-near-noqf-random random 1-10 maddpg $BS $R0 $NQ $F
+run flag-close-random random 1-10 maddpg $BS $R0 $CL $F
+run flag-close-noqf-fixed1 fixed1 1-10 maddpg $BS $R0 $CL --set train.demo_q_filter=false $F
+run flag-close-fixed1 fixed1 1-10 maddpg $BS $R0 $CL $F
+run flag-near-noqf-fixed1 fixed1 1-10 maddpg $BS $R0 $NQ $F

@@ -408,6 +408,7 @@ impl WorldConfig {
         crate::world::Team {
             chasers: self.chasers,
             obstacles: self.obstacles,
+            obs_catcher: false,
         }
     }
 }
@@ -543,6 +544,13 @@ pub struct TaskConfig {
     pub obs_frame: ObsFrame,
     /// How the observation gives the target's position; SPEC 1.4: `offset`.
     pub obs_target: ObsTarget,
+    /// One more float at the end of each chaser's observation, `catcher`: 1 on the chaser
+    /// nearest the target (the first of equals) while the target is seen, else 0. SPEC 1.4:
+    /// false. It adds no information (the offsets hold it) but the feature that decides who
+    /// lands under every scripted team, which a small ReLU net does not compute from the offsets
+    /// (README "DAgger": a clone of `nearest` contains 43 % of random starts without it, 67 %
+    /// with it).
+    pub obs_catcher: bool,
     /// What a chaser's second action means in `paper` dynamics; eq. 4: `accel`.
     pub chaser_action: ChaserAction,
 }
@@ -609,6 +617,7 @@ impl Default for TaskConfig {
             walk_turn_noise: 0.5,
             obs_frame: ObsFrame::World,
             obs_target: ObsTarget::Offset,
+            obs_catcher: false,
             chaser_action: ChaserAction::Accel,
         }
     }
@@ -868,6 +877,15 @@ impl BodySpec {
 }
 
 impl Config {
+    /// The world's counts and the observation's layout (`task.obs_catcher`): what every array
+    /// sized by the observation is made for.
+    pub fn team(&self) -> crate::world::Team {
+        crate::world::Team {
+            obs_catcher: self.task.obs_catcher,
+            ..self.world.team()
+        }
+    }
+
     /// Reads a config from JSON over the defaults (the `paper` preset), then validates it.
     pub fn from_json(text: &str) -> Result<Config> {
         Config::default().merge_json(text)

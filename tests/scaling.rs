@@ -55,6 +55,7 @@ fn five_chasers_and_one_obstacle_observe_by_hand() {
     let team = Team {
         chasers: 5,
         obstacles: 1,
+        ..Team::default()
     };
     // 5 own + 2 obstacle + 8 other chasers + 5 target values.
     assert_eq!(obs_dim(team), 20);
@@ -73,6 +74,7 @@ fn five_chasers_and_one_obstacle_observe_by_hand() {
             ("target_pos", 15, 2),
             ("target_vel", 17, 2),
             ("target_seen", 19, 1),
+            ("catcher", 20, 0),
         ]
     );
     // The paper's layout is unchanged.
@@ -95,6 +97,64 @@ fn five_chasers_and_one_obstacle_observe_by_hand() {
     for (k, (&got, &w)) in chaser3.iter().zip(&want).enumerate() {
         assert!((got as f64 - w).abs() < 1e-6, "offset {k}: {got} != {w}");
     }
+}
+
+#[test]
+fn the_catcher_flag_marks_the_chaser_nearest_the_target_while_it_is_seen() {
+    // Five-and-one: chaser 0 is nearest the target at (0, -0.5) (0.51 away; then 0.54, 0.58,
+    // 0.64, 1.12). task.obs_catcher appends one float to every observation, 1 on chaser 0 only,
+    // and leaves the first 20 as they were; out of sight (sense range 0.5) it is 0 for all.
+    let observe_with = |catcher: bool, range: f64| {
+        let mut cfg = world(5, 1, 1);
+        cfg.task.obs_catcher = catcher;
+        cfg.task.sense_range = range;
+        let mut sc = Scenario::new(&cfg);
+        sc.reset_to(&five_and_one(), &[0.0; 6]);
+        let dim = obs_dim(cfg.team());
+        let mut o = vec![0f32; 5 * dim];
+        observe(&sc, &mut o);
+        (dim, o)
+    };
+    let (plain_dim, plain) = observe_with(false, 3.0);
+    let (dim, flagged) = observe_with(true, 3.0);
+    assert_eq!((plain_dim, dim), (20, 21));
+    for i in 0..5 {
+        let row = &flagged[i * dim..(i + 1) * dim];
+        assert_eq!(row[..20], plain[i * 20..(i + 1) * 20], "chaser {i}");
+        assert_eq!(row[20], (i == 0) as u8 as f32, "chaser {i}'s flag");
+    }
+    let (_, unseen) = observe_with(true, 0.5);
+    assert!((0..5).all(|i| unseen[i * dim + 20] == 0.0));
+}
+
+#[test]
+fn a_run_with_the_catcher_flag_trains_resumes_and_keeps_its_checkpoints_apart() {
+    let mut cfg = world(3, 2, 4);
+    cfg.task.obs_catcher = true;
+    cfg.train.learning_starts = 20; // updates from the first episode on
+    let mut straight = Trainer::new(cfg.clone()).unwrap();
+    let mut first = Trainer::new(cfg).unwrap();
+    for _ in 0..3 {
+        straight.run_episode().unwrap();
+    }
+    for _ in 0..2 {
+        first.run_episode().unwrap();
+    }
+    let mut resumed = Trainer::restore(&first.snapshot().unwrap()).unwrap();
+    resumed.run_episode().unwrap();
+    let last = |t: &mut Trainer| format!("{:?}", t.take_rows().last().unwrap());
+    assert_eq!(
+        last(&mut straight),
+        last(&mut resumed),
+        "the resumed run's third episode"
+    );
+    let bytes = straight.save_checkpoint().unwrap();
+    let mut plain = Trainer::new(world(3, 2, 4)).unwrap();
+    let err = plain.load_checkpoint(&bytes).unwrap_err().to_string();
+    assert!(
+        err.contains("the model observes with task.obs_catcher = true, this run with false"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -161,6 +221,7 @@ fn frames_follow_the_world() {
     let team = Team {
         chasers: 5,
         obstacles: 1,
+        ..Team::default()
     };
     assert_eq!(frame_len(team), 5 + 7 * 5);
     assert_eq!(

@@ -83,7 +83,7 @@ pub fn evaluate_against(
 ) -> Result<Evaluation> {
     let mut rng = Rng::new(seed);
     let mut sc = Scenario::new(cfg);
-    let team = cfg.world.team();
+    let team = cfg.team();
     let mut obs = vec![0.0; team.chasers * obs_dim(team)];
     let mut ev = Evaluation {
         episodes,

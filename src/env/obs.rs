@@ -12,6 +12,7 @@
 //! | 13 | 2 | `target_pos` | the target's position relative to self (0 out of range) |
 //! | 15 | 2 | `target_vel` | the target's velocity (0 out of range) |
 //! | 17 | 1 | `target_seen` | 1 if the target is within `task.sense_range`, else 0 |
+//! | 18 | 0 or 1 | `catcher` | with `task.obs_catcher`: 1 on the chaser nearest the target (the first of equals) while it is seen, else 0 |
 //!
 //! With `task.obs_frame = body` the relative vectors (`obstacles`, `chasers`, `target_pos`,
 //! `target_vel`) are turned by minus the chaser's heading: (ahead, to the left); the heading and
@@ -27,9 +28,11 @@
 //! use maddpg_e::world::Team;
 //! assert_eq!(obs_dim(Team::default()), 18);
 //! assert_eq!(field("target_seen").unwrap().offset, 17);
-//! let five = Team { chasers: 5, obstacles: 2 };
+//! let five = Team { chasers: 5, ..Team::default() };
 //! assert_eq!(obs_dim(five), 22);
 //! assert_eq!(obs_fields(five)[7].offset, 21);
+//! let flagged = Team { obs_catcher: true, ..Team::default() };
+//! assert_eq!((obs_dim(flagged), obs_fields(flagged)[8].len), (19, 1));
 //! ```
 
 use serde::Serialize;
@@ -49,8 +52,9 @@ const fn f(name: &'static str, offset: usize, len: usize) -> ObsField {
     ObsField { name, offset, len }
 }
 
-/// The layout for `team`, in order; each field starts where the previous ended.
-pub fn obs_fields(team: Team) -> [ObsField; 8] {
+/// The layout for `team`, in order; each field starts where the previous ended (`catcher`
+/// holds nothing without `task.obs_catcher`).
+pub fn obs_fields(team: Team) -> [ObsField; 9] {
     let (m, n) = (team.obstacles, team.chasers);
     let chasers = 5 + 2 * m;
     let target = chasers + 2 * (n - 1);
@@ -63,13 +67,14 @@ pub fn obs_fields(team: Team) -> [ObsField; 8] {
         f("target_pos", target, 2),
         f("target_vel", target + 2, 2),
         f("target_seen", target + 4, 1),
+        f("catcher", target + 5, team.obs_catcher as usize),
     ]
 }
 
 /// Length of one chaser's observation: `2 m + 2 n + 8` for `n` chasers and `m` obstacles,
-/// 18 in the paper's world.
+/// 18 in the paper's world, one more with the catcher flag.
 pub fn obs_dim(team: Team) -> usize {
-    2 * team.obstacles + 2 * team.chasers + 8
+    2 * team.obstacles + 2 * team.chasers + 8 + team.obs_catcher as usize
 }
 
 /// The field called `name` in the paper's world's layout.
@@ -82,7 +87,7 @@ pub fn field(name: &str) -> Option<ObsField> {
 /// Writes all chasers' observations, chaser after chaser, into `out` (`chasers * obs_dim`).
 pub fn observe(sc: &Scenario, out: &mut [f32]) {
     let w = &sc.world;
-    let team = w.team();
+    let team = sc.cfg.team();
     let (n, dim) = (team.chasers, obs_dim(team));
     assert_eq!(out.len(), n * dim, "observation buffer size");
     let target = *w.target();
@@ -104,6 +109,13 @@ pub fn observe(sc: &Scenario, out: &mut [f32]) {
             false => [0.0; 5],
         }
     };
+    // task.obs_catcher: the chaser nearest the target, the first of equals (the scripts' catcher).
+    let nearest = (0..n)
+        .min_by(|&a, &b| {
+            let d = |i: usize| w.movers[i].pos.distance(target.pos);
+            d(a).total_cmp(&d(b))
+        })
+        .expect("there are chasers");
     // Field by field, in `obs_fields` order, each written through its own sub-slice.
     for (i, o) in out.chunks_exact_mut(dim).enumerate() {
         let me = w.movers[i];
@@ -137,6 +149,10 @@ pub fn observe(sc: &Scenario, out: &mut [f32]) {
         [tv[2], tv[3]] = rot(tv[2], tv[3]);
         for (t, v) in tail.iter_mut().zip(tv) {
             *t = f(v);
+        }
+        if team.obs_catcher {
+            let seen = me.pos.distance(target.pos) <= sc.cfg.task.sense_range;
+            tail[5] = (i == nearest && seen) as u8 as f32;
         }
     }
 }

@@ -40,10 +40,14 @@ pub const MAX_ENTITIES: usize = MAX_MOVERS + MAX_OBSTACLES;
 
 /// How many of each body a world holds (`world.chasers`, `world.obstacles`). Entities are
 /// indexed chasers `0..chasers`, target `chasers`, obstacles after it, as MPE2 orders them.
+/// With them it fixes the observation's layout ([`crate::obs::obs_fields`]), and so it also
+/// says whether that layout ends in the catcher flag (`task.obs_catcher`, set by
+/// [`crate::config::Config::team`]; false from the world alone).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Team {
     pub chasers: usize,
     pub obstacles: usize,
+    pub obs_catcher: bool,
 }
 
 impl Default for Team {
@@ -52,6 +56,7 @@ impl Default for Team {
         Team {
             chasers: 3,
             obstacles: 2,
+            obs_catcher: false,
         }
     }
 }

@@ -92,7 +92,7 @@ pub fn time_env(
     clock: &dyn Fn() -> f64,
 ) -> (f64, f64) {
     sc.reset(rng);
-    let team = sc.world.team();
+    let team = sc.cfg.team();
     let mut obs = vec![0.0f32; team.chasers * obs_dim(team)];
     let mut a = vec![[0.0; 2]; team.chasers];
     let mut checksum = 0.0f64;
@@ -140,7 +140,7 @@ fn time_learners(
     rng: &mut Rng,
     clock: &dyn Fn() -> f64,
 ) -> Result<(serde_json::Map<String, Value>, f64, Replay)> {
-    let team = cfg.world.team();
+    let team = cfg.team();
     let mut agents = Maddpg::new(&cfg.train, team, rng)?;
     let rb = random_replay(rng, 10_000, team);
     let mut rates = serde_json::Map::new();
@@ -170,7 +170,7 @@ pub fn scaling(clock: &dyn Fn() -> f64, scale: f64, chasers: &[usize]) -> Result
         cfg.world.chasers = n;
         cfg.validate()?;
         let mut rng = Rng::new(1);
-        let team = cfg.world.team();
+        let team = cfg.team();
         let mut sc = Scenario::new(&cfg);
         let steps = at_least(1_000_000.0 * scale, 1000);
         let (secs, _) = time_env(&mut sc, steps, &mut rng, clock);
@@ -201,7 +201,7 @@ pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
     let env_steps_per_s = steps as f64 / secs.max(1e-9);
 
     // Update rounds on random transitions, and the actors' latency.
-    let team = cfg.world.team();
+    let team = cfg.team();
     let (rounds, act_us, rb) =
         time_learners(&cfg, 100.0 * scale, 20_000.0 * scale, &mut rng, clock)?;
     let calls = at_least(20_000.0 * scale, 10);

@@ -25,7 +25,7 @@ fn meta(cfg: &Config) -> HashMap<String, String> {
             "config".into(),
             serde_json::to_string(cfg).expect("a config serialises"),
         ),
-        ("obs_dim".into(), obs_dim(cfg.world.team()).to_string()),
+        ("obs_dim".into(), obs_dim(cfg.team()).to_string()),
         ("act_dim".into(), ACT_DIM.to_string()),
         ("chasers".into(), cfg.world.chasers.to_string()),
     ])
@@ -78,7 +78,7 @@ pub fn read_config(bytes: &[u8]) -> Result<Config> {
     // The sizes follow from the config's world; a file whose sizes disagree with it was not
     // written by this program.
     for (k, want) in [
-        ("obs_dim", obs_dim(cfg.world.team())),
+        ("obs_dim", obs_dim(cfg.team())),
         ("act_dim", ACT_DIM),
         ("chasers", cfg.world.chasers),
     ] {

@@ -38,7 +38,7 @@ use crate::world::MAX_MOVERS;
 
 /// The replay buffer `cfg` trains from: with labels for `train.dagger`.
 fn empty_replay(cfg: &Config) -> Replay {
-    let (capacity, team) = (cfg.train.replay_capacity, cfg.world.team());
+    let (capacity, team) = (cfg.train.replay_capacity, cfg.team());
     match cfg.train.dagger > 0.0 {
         true => Replay::with_labels(capacity, team),
         false => Replay::new(capacity, team),
@@ -115,7 +115,7 @@ impl Trainer {
     pub fn new(cfg: Config) -> Result<Trainer> {
         cfg.validate()?;
         let mut rng = Rng::new(cfg.train.seed);
-        let team = cfg.world.team();
+        let team = cfg.team();
         let agents = Maddpg::new(&cfg.train, team, &mut rng)?;
         let icm = match cfg.train.algorithm {
             Algorithm::MaddpgIcm => {
@@ -637,7 +637,7 @@ impl Trainer {
 
     /// The running training episode's current state as one frame (the page's watch mode).
     pub fn frame(&self) -> Vec<f32> {
-        let mut f = Vec::with_capacity(crate::frame::frame_len(self.cfg.world.team()));
+        let mut f = Vec::with_capacity(crate::frame::frame_len(self.cfg.team()));
         push_frame(&self.sc, self.episode + 1, self.last.as_ref(), &mut f);
         f
     }
@@ -774,9 +774,15 @@ impl Trainer {
     /// mismatch or corruption returns an error and changes nothing.
     pub fn load_checkpoint(&mut self, bytes: &[u8]) -> Result<()> {
         let (theirs, ours) = (
-            crate::checkpoint::read_config(bytes)?.world.team(),
-            self.cfg.world.team(),
+            crate::checkpoint::read_config(bytes)?.team(),
+            self.cfg.team(),
         );
+        if (theirs.chasers, theirs.obstacles) == (ours.chasers, ours.obstacles) && theirs != ours {
+            return Err(crate::Error::Checkpoint(format!(
+                "the model observes with task.obs_catcher = {}, this run with {}: set task.obs_catcher = {} to load it",
+                theirs.obs_catcher, ours.obs_catcher, theirs.obs_catcher
+            )));
+        }
         if theirs != ours {
             return Err(crate::Error::Checkpoint(format!(
                 "the model is for {} chasers and {} obstacles, this run has {} and {}: start a run with world.chasers = {} and world.obstacles = {} to load it",

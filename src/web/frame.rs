@@ -11,7 +11,7 @@
 //! assert_eq!(header_offset("step"), Some(1));
 //! assert_eq!(entity_offset(Team::default(), 3, "x"), Some(5 + 3 * 5));
 //! assert_eq!(frame_len(Team::default()), 35);
-//! assert_eq!(frame_len(Team { chasers: 5, obstacles: 2 }), 45);
+//! assert_eq!(frame_len(Team { chasers: 5, ..Team::default() }), 45);
 //! ```
 
 use crate::scenario::{Scenario, StepOutcome};

@@ -34,7 +34,7 @@ pub fn schema_json() -> String {
 /// The schema: frame, observation and metric layouts and world counts for `cfg`'s world, and
 /// both presets.
 pub fn schema_json_for(cfg: &Config) -> String {
-    let team = cfg.world.team();
+    let team = cfg.team();
     let presets: serde_json::Map<String, serde_json::Value> = PRESETS
         .iter()
         .map(|&p| {

@@ -212,7 +212,7 @@ impl Playground {
             self.play_start(1);
         }
         let play = self.play.as_mut().expect("play started");
-        let team = play.sc.world.team();
+        let team = play.sc.cfg.team();
         let mut obs = vec![0f32; team.chasers * obs_dim(team)];
         observe(&play.sc, &mut obs);
         let act = self.tr.agents.act(&obs).map_err(js)?;

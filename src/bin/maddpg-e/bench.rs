@@ -19,8 +19,8 @@ pub fn bench_update(batch: usize, rounds: usize, engine: &str) -> Result<(), Err
         )));
     }
     let mut rng = Rng::new(1);
-    let mut agents = maddpg_e::maddpg::Maddpg::new(&cfg.train, cfg.world.team(), &mut rng)?;
-    let rb = random_replay(&mut rng, 10_000, cfg.world.team());
+    let mut agents = maddpg_e::maddpg::Maddpg::new(&cfg.train, cfg.team(), &mut rng)?;
+    let rb = random_replay(&mut rng, 10_000, cfg.team());
     let t0 = Instant::now();
     let clock = move || t0.elapsed().as_secs_f64();
     let secs = time_updates(&mut agents, &rb, batch, rounds, &mut rng, &clock)?;

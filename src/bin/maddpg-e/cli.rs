@@ -421,7 +421,7 @@ fn run(cmd: Command) -> Result<i32, Error> {
                 };
                 for f in maddpg_e::experiments::trajectory::write(
                     &ev.frames,
-                    cfg.world.team(),
+                    cfg.team(),
                     cfg.world.arena_half,
                     &title,
                     base,

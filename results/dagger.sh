@@ -57,3 +57,9 @@ run flag-close-random random 1-10 maddpg $BS $R0 $CL $F
 run flag-close-noqf-fixed1 fixed1 1-10 maddpg $BS $R0 $CL --set train.demo_q_filter=false $F
 run flag-close-fixed1 fixed1 1-10 maddpg $BS $R0 $CL $F
 run flag-near-noqf-fixed1 fixed1 1-10 maddpg $BS $R0 $NQ $F
+# Kept on the tuning seeds (MADDPG: random 60.5 -> 75.5 %, fixed1 86.8 -> 99.3 %): the nearest
+# labels with the flag, all three, frozen, on the report seeds 11-20; and, not kept (its fixed1
+# fails: the close script's own 23.5 %), the close labels with the flag, Q-filtered, whose
+# catches are the team's, on random starts
+for ex in random fixed1 fixed2; do run report-flag-near-noqf-$ex $ex 11-20 $A $BS $R0 $NQ $F; done
+run report-flag-close-random random 11-20 $A $BS $R0 $CL $F

@@ -184,18 +184,36 @@ fn train_both(plain: &mut Maddpg, bc: &mut Maddpg, b: &Batch) {
     }
 }
 
+/// Five update rounds on `b` of a plain learner and of `other`: the same losses and, at the
+/// end, the same parameters, bit for bit.
+fn updates_as_plain(b: &Batch, mut other: Maddpg) {
+    let mut plain = learner(0.0);
+    for _ in 0..5 {
+        let lp = plain.update_fast(b, &mut Rng::new(1)).unwrap();
+        let lo = other.update_fast(b, &mut Rng::new(1)).unwrap();
+        assert_eq!(lp.actor, lo.actor);
+    }
+    assert_eq!(params(&plain), params(&other));
+}
+
+/// `gap` (a mean distance from what `b` asks the actors to imitate) shrinks to a fifth under
+/// 200 rounds of `other`, and stays five times larger under a plain learner's.
+fn pulls_towards(b: &Batch, mut other: Maddpg, gap: impl Fn(&Maddpg) -> f32) {
+    let mut plain = learner(0.0);
+    let before = gap(&other);
+    train_both(&mut plain, &mut other, b);
+    let (after_plain, after) = (gap(&plain), gap(&other));
+    assert!(
+        after < 0.2 * before && after < 0.2 * after_plain,
+        "mean gap: {before} at the start, {after} with imitation, {after_plain} without"
+    );
+}
+
 #[test]
 fn the_q_filter_drops_demonstrations_the_critic_values_below_the_actor() {
     // Q_i = a_i,x and every demonstration took a_x = -1, below any tanh output: the filter
     // rejects every row, so imitation changes nothing at all.
-    let b = batch_with_demos(-1.0, 0.8);
-    let (mut plain, mut bc) = (learner(0.0), learner(10.0));
-    for _ in 0..5 {
-        let lp = plain.update_fast(&b, &mut Rng::new(1)).unwrap();
-        let lb = bc.update_fast(&b, &mut Rng::new(1)).unwrap();
-        assert_eq!(lp.actor, lb.actor);
-    }
-    assert_eq!(params(&plain), params(&bc));
+    updates_as_plain(&batch_with_demos(-1.0, 0.8), learner(10.0));
 }
 
 #[test]
@@ -203,16 +221,9 @@ fn accepted_demonstrations_pull_the_actors_towards_them() {
     // a_x = +1 is above every tanh output, so every row passes the filter. Q does not depend
     // on a_y, so only imitation moves a_y towards the demonstrations' 0.8.
     let b = batch_with_demos(1.0, 0.8);
-    let gap = |m: &Maddpg| on_demos(m, &b, |a| (a[1] - 0.8).abs());
-    let (mut plain, mut bc) = (learner(0.0), learner(10.0));
-    let before = gap(&bc);
-    train_both(&mut plain, &mut bc, &b);
-    let (after_plain, after_bc) = (gap(&plain), gap(&bc));
-    assert!(
-        after_bc < 0.2 * before && after_bc < 0.2 * after_plain,
-        "mean |a_y - 0.8| on the demonstrations: {before} at the start, {after_bc} with \
-         imitation, {after_plain} without"
-    );
+    pulls_towards(&b, learner(10.0), |m| {
+        on_demos(m, &b, |a| (a[1] - 0.8).abs())
+    });
 }
 
 #[test]
@@ -235,14 +246,7 @@ fn without_the_q_filter_every_demonstration_is_imitated() {
 #[test]
 fn the_q_filter_drops_labels_the_critic_values_below_the_actor() {
     // As for demonstrations: labels a_x = -1 against Q_i = a_i,x are all rejected.
-    let b = batch_with_labels(-1.0, 0.8);
-    let (mut plain, mut dg) = (learner(0.0), learner_full(0.0, 10.0, true));
-    for _ in 0..5 {
-        let lp = plain.update_fast(&b, &mut Rng::new(1)).unwrap();
-        let ld = dg.update_fast(&b, &mut Rng::new(1)).unwrap();
-        assert_eq!(lp.actor, ld.actor);
-    }
-    assert_eq!(params(&plain), params(&dg));
+    updates_as_plain(&batch_with_labels(-1.0, 0.8), learner_full(0.0, 10.0, true));
 }
 
 #[test]
@@ -250,15 +254,7 @@ fn accepted_labels_pull_the_actors_towards_them_on_every_row() {
     // a_x = +1 passes the filter on every row; only the label term moves a_y towards 0.8.
     let b = batch_with_labels(1.0, 0.8);
     let gap = |m: &Maddpg| on_rows(m, &b, |a| (a[1] - 0.8).abs());
-    let (mut plain, mut dg) = (learner(0.0), learner_full(0.0, 10.0, true));
-    let before = gap(&dg);
-    train_both(&mut plain, &mut dg, &b);
-    let (after_plain, after_dg) = (gap(&plain), gap(&dg));
-    assert!(
-        after_dg < 0.2 * before && after_dg < 0.2 * after_plain,
-        "mean |a_y - 0.8| over the rows: {before} at the start, {after_dg} with the labels, \
-         {after_plain} without"
-    );
+    pulls_towards(&b, learner_full(0.0, 10.0, true), gap);
     // Without the filter the rejected labels (a_x = -1) are imitated, against the critic.
     let b = batch_with_labels(-1.0, 0.8);
     let (mut plain, mut dg) = (learner(0.0), learner_full(0.0, 10.0, false));
@@ -291,9 +287,9 @@ fn demo_config() -> Config {
     cfg
 }
 
-#[test]
-fn a_run_with_demonstrations_resumes_exactly() {
-    let cfg = demo_config();
+/// `cfg` run straight through, and cut after 25 episodes, snapshotted and restored: the same
+/// episode lengths and replay records from there on. Returns the straight run and its records.
+fn resumes_exactly(cfg: Config) -> (Trainer, Vec<Vec<f32>>) {
     let mut straight = Trainer::new(cfg.clone()).unwrap();
     let (steps, records) = common::run_to_end(&mut straight);
     let mut first = Trainer::new(cfg).unwrap();
@@ -304,6 +300,12 @@ fn a_run_with_demonstrations_resumes_exactly() {
     let (rest, resumed_records) = common::run_to_end(&mut resumed);
     assert_eq!(steps[25..], rest[..]);
     assert_eq!(records, resumed_records);
+    (straight, records)
+}
+
+#[test]
+fn a_run_with_demonstrations_resumes_exactly() {
+    let (straight, _) = resumes_exactly(demo_config());
     assert!(straight.snapshot_parts().unwrap().state.replay_kept > 0);
 }
 
@@ -311,16 +313,7 @@ fn a_run_with_demonstrations_resumes_exactly() {
 fn a_run_with_labels_resumes_exactly() {
     let mut cfg = demo_config();
     cfg.train.dagger = 1.0;
-    let mut straight = Trainer::new(cfg.clone()).unwrap();
-    let (steps, records) = common::run_to_end(&mut straight);
-    let mut first = Trainer::new(cfg).unwrap();
-    for _ in 0..25 {
-        first.run_episode().unwrap();
-    }
-    let mut resumed = Trainer::restore(&first.snapshot().unwrap()).unwrap();
-    let (rest, resumed_records) = common::run_to_end(&mut resumed);
-    assert_eq!(steps[25..], rest[..]);
-    assert_eq!(records, resumed_records);
+    let (_, records) = resumes_exactly(cfg);
     assert_eq!(
         records[0].len(),
         2 * common::OBS + 6 + 3 + 1 + 6,

@@ -41,17 +41,22 @@ fn greedy_turns_each_chaser_towards_the_target_at_full_throttle() {
     assert_eq!(a[2][1], 1.0);
 }
 
-#[test]
-fn encircle_stations_are_a_ring_with_one_on_the_escape_side_assigned_by_shortest_way() {
+/// Chasers west of the target: its escape side is east (+x). The target runs (a standing
+/// target counts as hemmed in: see `encircle_goes_in_on_a_standing_target_though_off_station`).
+fn west_of_a_running_target() -> Scenario {
     let v = DVec2::new;
-    // Chasers west of the target: its escape side is east (+x). The target runs (a standing
-    // target counts as hemmed in: see the next test).
     let mut sc = at(
         [v(-0.6, 0.2), v(-0.6, -0.2), v(-0.7, 0.0)],
         v(0.0, 0.0),
         [0.0; 4],
     );
     sc.world.movers[3].speed = 1.0;
+    sc
+}
+
+#[test]
+fn encircle_stations_are_a_ring_with_one_on_the_escape_side_assigned_by_shortest_way() {
+    let sc = west_of_a_running_target();
     let (goals, catcher) = Policy::Encircle.goals(&sc);
     assert_eq!(catcher, None, "the ring is not formed yet");
     for g in &goals {
@@ -98,12 +103,7 @@ fn close_goes_in_at_once_where_encircle_would_still_form_its_ring() {
     // chaser 1 at 0.63: the first) and the two others to the tighter ring, 0.25 out, on the
     // sides encircle assigns them.
     let v = DVec2::new;
-    let mut sc = at(
-        [v(-0.6, 0.2), v(-0.6, -0.2), v(-0.7, 0.0)],
-        v(0.0, 0.0),
-        [0.0; 4],
-    );
-    sc.world.movers[3].speed = 1.0;
+    let sc = west_of_a_running_target();
     let (ring, none) = Policy::Encircle.goals(&sc);
     assert_eq!(none, None);
     let (goals, catcher) = Policy::Close.goals(&sc);

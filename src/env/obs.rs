@@ -109,13 +109,8 @@ pub fn observe(sc: &Scenario, out: &mut [f32]) {
             false => [0.0; 5],
         }
     };
-    // task.obs_catcher: the chaser nearest the target, the first of equals (the scripts' catcher).
-    let nearest = (0..n)
-        .min_by(|&a, &b| {
-            let d = |i: usize| w.movers[i].pos.distance(target.pos);
-            d(a).total_cmp(&d(b))
-        })
-        .expect("there are chasers");
+    // task.obs_catcher: the scripts' catcher (looked up only when flagged).
+    let nearest = team.obs_catcher.then(|| w.nearest_chaser());
     // Field by field, in `obs_fields` order, each written through its own sub-slice.
     for (i, o) in out.chunks_exact_mut(dim).enumerate() {
         let me = w.movers[i];
@@ -150,7 +145,7 @@ pub fn observe(sc: &Scenario, out: &mut [f32]) {
         for (t, v) in tail.iter_mut().zip(tv) {
             *t = f(v);
         }
-        if team.obs_catcher {
+        if let Some(nearest) = nearest {
             let seen = me.pos.distance(target.pos) <= sc.cfg.task.sense_range;
             tail[5] = (i == nearest && seen) as u8 as f32;
         }

@@ -89,20 +89,11 @@ impl Policy {
             Policy::Greedy => (vec![sc.world.target().pos; n], None),
             Policy::Encircle => encircle_goals(sc, false),
             Policy::Close => encircle_goals(sc, true),
-            Policy::Nearest => {
-                let t = sc.world.target().pos;
-                let nearest = (0..n)
-                    .min_by(|&a, &b| {
-                        let d = |i: usize| sc.world.movers[i].pos.distance(t);
-                        d(a).total_cmp(&d(b))
-                    })
-                    .expect("there are chasers");
-                // The others' goal is where they stand: they brake and keep clear.
-                (
-                    sc.world.chasers().iter().map(|m| m.pos).collect(),
-                    Some(nearest),
-                )
-            }
+            // The others' goal is where they stand: they brake and keep clear.
+            Policy::Nearest => (
+                sc.world.chasers().iter().map(|m| m.pos).collect(),
+                Some(sc.world.nearest_chaser()),
+            ),
         }
     }
 
@@ -200,9 +191,7 @@ fn encircle_goals(sc: &Scenario, closing: bool) -> (Vec<DVec2>, Option<usize>) {
     }
     // Closing: the nearest chaser goes for the target, the others hold the tighter ring.
     let hold = stations(HOLD);
-    let catcher = (0..n)
-        .min_by(|&a, &b| c[a].distance(t).total_cmp(&c[b].distance(t)))
-        .expect("there are chasers");
+    let catcher = w.nearest_chaser();
     (
         (0..n)
             .map(|i| if i == catcher { t } else { hold[order[i]] })

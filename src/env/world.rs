@@ -157,6 +157,16 @@ impl World {
         &self.movers[..self.cfg.chasers]
     }
 
+    /// The chaser nearest the target, the first of equals: the catcher of every scripted team
+    /// and the one `task.obs_catcher` flags.
+    pub fn nearest_chaser(&self) -> usize {
+        let t = self.target().pos;
+        let d = |i: usize| self.movers[i].pos.distance(t);
+        (0..self.cfg.chasers)
+            .min_by(|&a, &b| d(a).total_cmp(&d(b)))
+            .expect("there are chasers")
+    }
+
     /// The size and limits of mover `i`.
     pub fn spec(&self, i: usize) -> &BodySpec {
         if i == self.cfg.chasers {

@@ -777,17 +777,19 @@ impl Trainer {
             crate::checkpoint::read_config(bytes)?.team(),
             self.cfg.team(),
         );
-        if (theirs.chasers, theirs.obstacles) == (ours.chasers, ours.obstacles) && theirs != ours {
-            return Err(crate::Error::Checkpoint(format!(
-                "the model observes with task.obs_catcher = {}, this run with {}: set task.obs_catcher = {} to load it",
-                theirs.obs_catcher, ours.obs_catcher, theirs.obs_catcher
-            )));
-        }
         if theirs != ours {
-            return Err(crate::Error::Checkpoint(format!(
-                "the model is for {} chasers and {} obstacles, this run has {} and {}: start a run with world.chasers = {} and world.obstacles = {} to load it",
-                theirs.chasers, theirs.obstacles, ours.chasers, ours.obstacles, theirs.chasers, theirs.obstacles
-            )));
+            let same_world = (theirs.chasers, theirs.obstacles) == (ours.chasers, ours.obstacles);
+            return Err(crate::Error::Checkpoint(match same_world {
+                // Same world, another observation layout.
+                true => format!(
+                    "the model observes with task.obs_catcher = {}, this run with {}: set task.obs_catcher = {} to load it",
+                    theirs.obs_catcher, ours.obs_catcher, theirs.obs_catcher
+                ),
+                false => format!(
+                    "the model is for {} chasers and {} obstacles, this run has {} and {}: start a run with world.chasers = {} and world.obstacles = {} to load it",
+                    theirs.chasers, theirs.obstacles, ours.chasers, ours.obstacles, theirs.chasers, theirs.obstacles
+                ),
+            }));
         }
         let loaded = crate::checkpoint::load_into(bytes, &self.named_vars());
         // Even a refused checkpoint may have been read in part: never act on stale weights.

@@ -36,6 +36,25 @@ fn rows(data: &[f32], stride: usize) -> View<'_> {
     }
 }
 
+/// Behaviour cloning's pull on row `r` of a chaser's pre-tanh actions `pre` (the demonstrations'
+/// and DAgger's terms): adds the gradient of `weight / count * |tanh(pre_r) - want(k)|^2` to
+/// `d_pre`, and each component's squared error to `sum`.
+fn clone_row(
+    pre: &[f32],
+    d_pre: &mut [f32],
+    r: usize,
+    want: impl Fn(usize) -> f32,
+    (weight, count): (f32, f32),
+    sum: &mut f64,
+) {
+    for k in 0..ACT_DIM {
+        let th = pre[r * ACT_DIM + k].tanh();
+        let e = th - want(k);
+        *sum += (e * e) as f64;
+        d_pre[r * ACT_DIM + k] += weight * 2.0 * e * (1.0 - th * th) / count;
+    }
+}
+
 /// One network kind's gradients: its variables and the per-chaser gradients of each of its
 /// networks (one, or two for the twin critics).
 struct Net<'a> {
@@ -267,12 +286,8 @@ impl Maddpg {
                     if self.cfg.demo_q_filter && q_a <= q.output()[r] {
                         continue;
                     }
-                    for k in 0..ACT_DIM {
-                        let th = pre[r * ACT_DIM + k].tanh();
-                        let e = th - cur_in[slot(r, i, k)];
-                        bc_sum += (e * e) as f64;
-                        d_pre[r * ACT_DIM + k] += bc * 2.0 * e * (1.0 - th * th) / b.demo as f32;
-                    }
+                    let want = |k: usize| cur_in[slot(r, i, k)];
+                    clone_row(pre, &mut d_pre, r, want, (bc, b.demo as f32), &mut bc_sum);
                 }
                 s.recycle(qd);
             }
@@ -301,12 +316,8 @@ impl Maddpg {
                             continue;
                         }
                     }
-                    for k in 0..ACT_DIM {
-                        let th = pre[r * ACT_DIM + k].tanh();
-                        let e = th - label(r, k);
-                        dagger_sum += (e * e) as f64;
-                        d_pre[r * ACT_DIM + k] += dg * 2.0 * e * (1.0 - th * th) / bs as f32;
-                    }
+                    let want = |k: usize| label(r, k);
+                    clone_row(pre, &mut d_pre, r, want, (dg, bs as f32), &mut dagger_sum);
                 }
                 if let Some(ql) = q_label {
                     s.recycle(ql);

@@ -124,7 +124,8 @@ bench-env: $(VENV)/.installed native
 	  echo "cycle $$c: $$(tail -1 target/bench-env-ratios.txt)x MPE2" || exit 1; done
 	@$(PY) -c 'import statistics; r = [float(x) for x in open("target/bench-env-ratios.txt")]; print("ratio: %.0fx MPE2 (median of %d cycles, %.0f-%.0f)" % (statistics.median(r), len(r), min(r), max(r)))'
 
-# Issue 3's learning check: every algorithm on fixed1 with the browser preset, seeds 1-3, both
+# Issue 3's learning check: every algorithm on fixed1 with the touch preset (the browser preset of
+# that issue), seeds 1-3, both
 # search criteria; one summary line per run in runs/browser-summary.jsonl.
 LEARN_EPISODES ?= 3000
 learn-browser:
@@ -132,19 +133,20 @@ learn-browser:
 	@mkdir -p runs && : > runs/browser-summary.jsonl
 	@for a in maddpg-e maddpg maddpg-icm; do for c in touch contain; do for s in 1 2 3; do \
 	  echo "$$a $$c $$s"; done; done; done | xargs -P 2 -L 1 bash -c \
-	  'target/release/maddpg-e train --preset browser --experiment fixed1 --episodes $(LEARN_EPISODES) \
+	  'target/release/maddpg-e train --preset touch --experiment fixed1 --episodes $(LEARN_EPISODES) \
 	     --algo $$0 --criterion $$1 --seed $$2 --out runs/browser-$$0-$$1-s$$2 >> runs/browser-summary.jsonl'
 	@cat runs/browser-summary.jsonl
 
-# The page's reference curves: the comparison in results/browser-fixed1 (regenerate it with the
-# command in its summary.md, or `compare --resume results/browser-fixed1`), copied as gather wrote it.
+# The page's reference curves: the browser preset's comparison per experiment in results/page-E
+# (regenerate one with the command in its summary.md), copied as gather wrote it.
 # The paper-scale panel's: each results/paper-E with finished runs, as public/reference/paper-E.json
 # (commit a comparison when all its runs have finished: tests/results.rs checks them all).
 reference:
 	cargo build --release --quiet --bin maddpg-e
-	target/release/maddpg-e compare --gather results/browser-fixed1 > /dev/null
 	mkdir -p www/public/reference
-	cp results/browser-fixed1/reference.json www/public/reference/fixed1.json
+	@for e in fixed1 fixed2 random; do \
+	  target/release/maddpg-e compare --gather results/page-$$e > /dev/null && \
+	  cp results/page-$$e/reference.json www/public/reference/$$e.json; done
 	@for d in results/paper-*; do [ -f $$d/compare.json ] || continue; \
 	  if ! target/release/maddpg-e compare --gather $$d > /dev/null; then \
 	    echo "reference: $$d skipped"; continue; fi; \

@@ -30,7 +30,7 @@ ARMS=(
   "individual|paper|maddpg-e,maddpg|--set reward.mode=individual"
   "target-random|paper|maddpg-e,maddpg|--set task.target=random"
   "target-learned|paper|maddpg-e,maddpg|--set task.target=learned"
-  "browser-preset|browser|maddpg-e,maddpg-icm,maddpg|--set task.criterion=contain"
+  "browser-preset|touch|maddpg-e,maddpg-icm,maddpg|--set task.criterion=contain"
 )
 
 want=" $* "

@@ -2,7 +2,7 @@
 # "The target's bearing and a speed action" (README Measurements): source it after setting OUT.
 # C is the contain/cloning configuration, D the demonstrations, BS the bearing and speed action.
 B=${MADDPG_E:-target/release/maddpg-e}
-C="--preset browser --set train.actor_lr=0.001 --set task.evade.lookahead=0.5 --set task.evade.clearance=0.4 --set task.evade.turn_brake=0.75 --set task.criterion=contain --set task.obs_frame=body --set train.success_ramp=2500 --set train.noise_corr=0.7"
+C="--preset touch --set train.actor_lr=0.001 --set task.evade.lookahead=0.5 --set task.evade.clearance=0.4 --set task.evade.turn_brake=0.75 --set task.criterion=contain --set task.obs_frame=body --set train.success_ramp=2500 --set train.noise_corr=0.7"
 D="--set train.demo_episodes=500 --set train.demo_bc=10 --set train.demo_batch=128"
 BS="--set task.chaser_action=speed --set task.obs_target=bearing"
 A=maddpg-e,maddpg-icm,maddpg

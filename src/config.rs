@@ -208,8 +208,9 @@ pub struct TrainConfig {
     /// Which scripted team drives the demonstrations and labels `dagger`'s steps: `encircle`
     /// (the default, the paper's encircling strategy), `nearest` (the nearest chaser lands on
     /// the target, the others stand clear; README "Who lands": it contains as often, and is a
-    /// smoother map to clone) or `close` (the nearest lands, the others hold a ring around the
-    /// target: `encircle` without the ring's forming; README "DAgger").
+    /// smoother map to clone), `close` (the nearest lands, the others hold a ring around the
+    /// target: `encircle` without the ring's forming; README "DAgger") or `gather` (`nearest`
+    /// until the catcher is within 0.3, then the others come in to 0.27: a team catch).
     pub demo_policy: DemoPolicy,
     /// The exploration noise of the demonstration episodes, as a multiple of the schedule's
     /// sigma: 1 (the default) adds the same noise as the actors get; 0 stores the script's
@@ -319,8 +320,10 @@ pub enum Engine {
     Candle,
 }
 
-/// The presets, by name: `paper` (Table 2) and `browser` (small enough to learn in a tab).
-pub const PRESETS: [&str; 2] = ["paper", "browser"];
+/// The presets, by name: `paper` (Table 2), `browser` (small enough to learn in a tab, what the
+/// page trains) and `touch` (the `browser` preset until the task issue, on the target from
+/// before the calibration: what the README's earlier measurements ran).
+pub const PRESETS: [&str; 3] = ["paper", "browser", "touch"];
 
 /// Which equations move the bodies (SPEC 1.1).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
@@ -567,6 +570,8 @@ pub enum DemoPolicy {
     /// The encircling strategy's closing alone: the nearest goes in, the others take the
     /// tighter ring around the target.
     Close,
+    /// `nearest` until the catcher is within 0.3, then the others come in to 0.27.
+    Gather,
 }
 
 /// How a chaser observes where the target is (the `target_pos` and `target_seen` fields).
@@ -876,6 +881,18 @@ impl BodySpec {
     }
 }
 
+/// What a browser tab can train, for the `browser` and `touch` presets: 3,000 episodes, batch
+/// 256, a 100k replay, updates every 25 steps from 2,560 transitions on, critic lr 1e-3.
+fn tab_sized(c: &mut Config) {
+    let t = &mut c.train;
+    t.episodes = 3_000;
+    t.batch_size = 256;
+    t.replay_capacity = 100_000;
+    t.update_every = 25;
+    t.learning_starts = 256 * 10;
+    t.critic_lr = 1e-3;
+}
+
 impl Config {
     /// The world's counts and the observation's layout (`task.obs_catcher`): what every array
     /// sized by the observation is made for.
@@ -893,30 +910,63 @@ impl Config {
 
     /// A preset by name (see [`PRESETS`]).
     ///
-    /// `browser` differs from `paper` (Table 2) only where a browser tab needs it: 3,000
-    /// episodes, batch 256, a 100k replay, updates every 25 steps from 2,560 transitions on,
-    /// DDPG's learning rates (Lillicrap et al. 2016: actor 1e-4, critic 1e-3; with 1e-3 for both,
-    /// one seed in three collapsed), the `touch` search criterion (eq. 15's `contain` is so
-    /// strict that a short run rarely sees a success to learn from; see the README), and, for
-    /// now, the evading target as it was before the task's calibration.
+    /// `browser` is the configuration the task issue kept (README Measurements, "The catcher
+    /// flag": chosen on seeds 1-10, reported once on seeds 11-20). It differs from `paper`
+    /// (Table 2, SPEC's observations) where a browser tab needs it ([`tab_sized`], and an actor
+    /// lr of 1e-3 against Table 2's 1e-2), and where the calibrated task's learners needed it,
+    /// each a deviation in the README's design notes: eq. 15 (`contain`) from the first episode, the chaser's own frame, the
+    /// target's bearing, a speed action, correlated exploration noise (rho 0.7), 500 episodes of
+    /// the `nearest` script as demonstrations with a cloning term (weight 10, 128 rows), that
+    /// script's labels on every step the actors take (DAgger, weight 100, imitated everywhere)
+    /// and the catcher flag in the observation. The task itself, the evading target and
+    /// eq. 15's window, is `paper`'s. `touch` is the `browser` preset as it was before: DDPG's
+    /// learning rates, MPE's collision test and the target from before the calibration.
+    ///
+    /// ```
+    /// use maddpg_e::config::{Config, Criterion};
+    /// let b = Config::preset("browser").unwrap();
+    /// assert_eq!(b.task.criterion, Criterion::Contain);
+    /// assert_eq!(b.task.evade.lookahead, Config::default().task.evade.lookahead);
+    /// assert!(b.task.obs_catcher && b.train.dagger == 100.0);
+    /// let t = Config::preset("touch").unwrap();
+    /// assert_eq!((t.task.criterion, t.train.episodes), (Criterion::Touch, 3_000));
+    /// ```
     pub fn preset(name: &str) -> Result<Config> {
         let mut c = Config::default();
         match name {
             "paper" => {}
             "browser" => {
+                tab_sized(&mut c);
                 let t = &mut c.train;
-                t.episodes = 3_000;
-                t.batch_size = 256;
-                t.replay_capacity = 100_000;
-                t.update_every = 25;
-                t.learning_starts = 256 * 10;
-                t.actor_lr = 1e-4;
-                t.critic_lr = 1e-3;
+                t.actor_lr = 1e-3;
+                // README "The target's bearing and a speed action": noise that lasts about
+                // 1 / (1 - rho) = 3 steps, so that a push (braking, a turn) has an effect.
+                t.noise_corr = 0.7;
+                // README "Eq. 15 from the first episode": no ramp (the paper's eq. 15 throughout).
+                t.success_ramp = 0;
+                // README "Demonstrations imitated" and "DAgger with the nearest script's labels".
+                t.demo_episodes = 500;
+                t.demo_bc = 10.0;
+                t.demo_batch = 128;
+                t.demo_policy = DemoPolicy::Nearest;
+                t.demo_q_filter = false;
+                t.dagger = 100.0;
+                let k = &mut c.task;
+                k.criterion = Criterion::Contain;
+                k.obs_frame = ObsFrame::Body;
+                k.obs_target = ObsTarget::Bearing;
+                k.chaser_action = ChaserAction::Speed;
+                // README "The catcher flag": 1 on the chaser nearest the target.
+                k.obs_catcher = true;
+            }
+            "touch" => {
+                tab_sized(&mut c);
+                // DDPG's learning rates (Lillicrap et al. 2016: actor 1e-4, critic 1e-3; with
+                // 1e-3 for both, one seed in three collapsed), MPE's collision test as the search
+                // criterion, and the target that runs whatever the chasers do (README "A task
+                // that needs the team").
+                c.train.actor_lr = 1e-4;
                 c.task.criterion = Criterion::Touch;
-                // For now the target that runs whatever the chasers do (before the task's
-                // calibration, README "A task that needs the team"): on the calibrated task no
-                // learner has yet learned to catch within 3,000 episodes, and a page should show
-                // a team that learns something.
                 let e = &mut c.task.evade;
                 e.lookahead = 0.3;
                 e.clearance = 0.0;

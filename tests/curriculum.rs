@@ -99,7 +99,7 @@ fn the_ramp_scales_what_the_critics_learn_and_nothing_reported() {
 
 #[test]
 fn the_success_ramp_shrinks_from_touch_to_eq15_over_its_episodes() {
-    let mut cfg = Config::preset("browser").unwrap();
+    let mut cfg = Config::preset("touch").unwrap();
     cfg.task.criterion = Criterion::Contain;
     cfg.task.start = Start::Random;
     cfg.train.episodes = 6;
@@ -156,7 +156,7 @@ fn the_relaxed_test_keeps_eq15s_overlap_clauses() {
 
 #[test]
 fn the_success_ramp_needs_contain() {
-    let mut cfg = Config::preset("browser").unwrap();
+    let mut cfg = Config::preset("touch").unwrap();
     cfg.task.criterion = Criterion::Touch;
     cfg.train.success_ramp = 100;
     let err = cfg.validate().unwrap_err().to_string();

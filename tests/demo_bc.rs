@@ -275,7 +275,7 @@ fn a_batch_without_labels_leaves_the_dagger_term_out() {
 
 /// MADDPG on random starts whose first 20 episodes are the encircling script's, imitated.
 fn demo_config() -> Config {
-    let mut cfg = Config::preset("browser").unwrap();
+    let mut cfg = Config::preset("touch").unwrap();
     cfg.train.algorithm = maddpg_e::config::Algorithm::Maddpg;
     cfg.task.start = maddpg_e::config::Start::Random;
     cfg.train.episodes = 40;

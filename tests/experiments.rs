@@ -59,7 +59,7 @@ fn train_args(out: &Path, episodes: &str, every: &str) -> Vec<String> {
     let mut v: Vec<String> = [
         "train",
         "--preset",
-        "browser",
+        "touch",
         "--algo",
         "maddpg-e",
         "--experiment",
@@ -245,7 +245,7 @@ fn compare_args(out: &Path) -> Vec<String> {
     let mut v: Vec<String> = [
         "compare",
         "--preset",
-        "browser",
+        "touch",
         "--experiment",
         "fixed2",
         "--episodes",

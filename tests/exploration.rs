@@ -80,7 +80,7 @@ fn correlated_noise_keeps_sigma_and_correlates_steps_by_rho() {
 
 #[test]
 fn noise_corr_outside_its_range_is_refused_in_words() {
-    let mut cfg = Config::preset("browser").unwrap();
+    let mut cfg = Config::preset("touch").unwrap();
     cfg.train.noise_corr = 1.0;
     let err = cfg.validate().unwrap_err().to_string();
     assert!(

@@ -192,7 +192,7 @@ fn actions_equal_candles_and_follow_updates_and_loaded_weights() {
     slow.update(&b).unwrap();
     same(&fast, &slow);
     // A trainer that has acted, then loads another model's weights, acts as that model does.
-    let mut cfg = Config::preset("browser").unwrap();
+    let mut cfg = Config::preset("touch").unwrap();
     cfg.train.seed = 1;
     let mut a = Trainer::new(cfg.clone()).unwrap();
     cfg.train.seed = 2;

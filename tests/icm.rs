@@ -120,7 +120,7 @@ fn the_trainer_uses_the_fast_path_unless_asked_not_to() {
     // One episode before any update: the logged bonus of the two ways agrees to rounding, and
     // differs in the last bits (were both candle's, they would be identical).
     let run = |fast: bool| {
-        let mut cfg = Config::preset("browser").unwrap();
+        let mut cfg = Config::preset("touch").unwrap();
         cfg.train.algorithm = Algorithm::MaddpgIcm;
         cfg.train.episodes = 1;
         cfg.train.icm.fast = fast;

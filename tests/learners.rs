@@ -164,7 +164,7 @@ fn soft_update_by_hand() {
 
 /// A config that trains a few episodes with updates from early on.
 fn quick(algorithm: Algorithm, episodes: usize) -> Config {
-    let mut cfg = Config::preset("browser").unwrap();
+    let mut cfg = Config::preset("touch").unwrap();
     cfg.train.algorithm = algorithm;
     cfg.train.episodes = episodes;
     cfg.train.batch_size = 32;
@@ -371,7 +371,7 @@ fn our_adam_steps_as_candle_adamw_bit_for_bit() {
 /// refused with an error, never a panic.
 #[test]
 fn corrupt_and_foreign_snapshots_are_refused() {
-    let mut cfg = Config::preset("browser").unwrap();
+    let mut cfg = Config::preset("touch").unwrap();
     cfg.train.episodes = 3;
     cfg.train.algorithm = Algorithm::MaddpgIcm;
     let mut tr = Trainer::new(cfg).unwrap();

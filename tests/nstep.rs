@@ -80,7 +80,7 @@ fn every_algorithm_stores_every_step_and_n_step_0_is_refused() {
         let (records, steps, _) = run(alg, 4);
         assert_eq!(records.len(), steps.iter().sum::<usize>(), "{alg:?}");
     }
-    let mut cfg = Config::preset("browser").unwrap();
+    let mut cfg = Config::preset("touch").unwrap();
     cfg.train.n_step = 0;
     let err = cfg.validate().unwrap_err().to_string();
     assert!(err.contains("train.n_step = 0 is outside [1, 50]"), "{err}");

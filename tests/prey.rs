@@ -22,7 +22,7 @@ fn v(x: f64, y: f64) -> DVec2 {
 }
 
 fn learned(episodes: usize) -> Config {
-    let mut cfg = Config::preset("browser").unwrap();
+    let mut cfg = Config::preset("touch").unwrap();
     cfg.task.target = TargetBehaviour::Learned;
     cfg.train.episodes = episodes;
     cfg.train.learning_starts = 100;

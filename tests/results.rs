@@ -105,12 +105,15 @@ fn every_comparison_in_results_regathers_to_the_same_files() {
 
 #[test]
 fn the_page_ships_the_reference_gather_wrote() {
-    let shipped = std::fs::read(root().join("www/public/reference/fixed1.json")).unwrap();
-    let made = std::fs::read(root().join("results/browser-fixed1/reference.json")).unwrap();
-    assert_eq!(
-        shipped, made,
-        "run `make reference` after regathering results/browser-fixed1"
-    );
+    // The `browser` preset's curves, one file per experiment (results/page-E).
+    for e in ["fixed1", "fixed2", "random"] {
+        let shipped = std::fs::read(root().join(format!("www/public/reference/{e}.json"))).unwrap();
+        let made = std::fs::read(root().join(format!("results/page-{e}/reference.json"))).unwrap();
+        assert_eq!(
+            shipped, made,
+            "run `make reference` after regathering results/page-{e}"
+        );
+    }
     // The paper-scale panel: one shipped file per results/paper-E, and none without one.
     let mut paper = 0;
     for dir in comparisons() {
@@ -143,4 +146,43 @@ fn the_page_ships_the_reference_gather_wrote() {
         shipped, paper,
         "a shipped paper-scale reference has no comparison"
     );
+}
+
+/// The `browser` preset is the configuration the task issue reported on seeds 11-20: every
+/// committed run of that report was made with it, field for field, but for its own algorithm,
+/// start and seed.
+#[test]
+fn the_browser_preset_is_the_reported_configuration() {
+    use maddpg_e::config::Config;
+    let preset = Config::preset("browser").unwrap();
+    let mut runs = 0;
+    for e in ["fixed1", "fixed2", "random"] {
+        let dir = root().join(format!("results/report-dagger-flag-near-noqf-{e}"));
+        let algos = std::fs::read_dir(&dir).unwrap().filter_map(|d| d.ok());
+        for algo in algos.filter(|d| d.path().is_dir()) {
+            for run in std::fs::read_dir(algo.path())
+                .unwrap()
+                .filter_map(|d| d.ok())
+            {
+                let path = run.path().join("config.json");
+                if !path.exists() {
+                    continue;
+                }
+                let text = std::fs::read_to_string(&path).unwrap();
+                let used = Config::from_json(&text).unwrap();
+                let mut want = preset.clone();
+                want.train.algorithm = used.train.algorithm;
+                want.train.seed = used.train.seed;
+                want.task.start = used.task.start;
+                assert_eq!(
+                    used,
+                    want,
+                    "{} differs from the browser preset",
+                    path.display()
+                );
+                runs += 1;
+            }
+        }
+    }
+    assert_eq!(runs, 90, "three starts, three algorithms, seeds 11-20");
 }

@@ -22,9 +22,9 @@ fn v(x: f64, y: f64) -> DVec2 {
     DVec2::new(x, y)
 }
 
-/// The browser preset on random starts with `chasers` and `obstacles`, short and small.
+/// The `touch` preset on random starts with `chasers` and `obstacles`, short and small.
 fn world(chasers: usize, obstacles: usize, episodes: usize) -> Config {
-    let mut cfg = Config::preset("browser").unwrap();
+    let mut cfg = Config::preset("touch").unwrap();
     cfg.task.start = Start::Random;
     cfg.world.chasers = chasers;
     cfg.world.obstacles = obstacles;
@@ -308,7 +308,7 @@ fn small_and_large_worlds_train_resume_and_keep_their_size() {
         assert_eq!(ea.frames, ec.frames, "{what}: checkpoint");
         assert_eq!(ea.frames.len() % frame_len(cfg.world.team()), 0);
         // ...and is refused, in words, by a run of another.
-        let mut other = Trainer::new(Config::preset("browser").unwrap()).unwrap();
+        let mut other = Trainer::new(Config::preset("touch").unwrap()).unwrap();
         let err = other.load_checkpoint(&bytes).unwrap_err().to_string();
         assert!(
             err.contains(&format!(

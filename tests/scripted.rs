@@ -171,11 +171,44 @@ fn nearest_sends_the_nearest_chaser_and_the_others_stand() {
 }
 
 #[test]
+fn gather_holds_like_nearest_until_the_catcher_is_near_then_comes_in_to_0_27() {
+    let v = DVec2::new;
+    // A running target 0.5 from its nearest chaser (1): the others stand, as under nearest.
+    let mut sc = at(
+        [v(-0.6, 0.0), v(0.0, 0.0), v(0.5, -0.7)],
+        v(0.5, 0.0),
+        [0.0; 4],
+    );
+    sc.world.movers[3].speed = 1.0;
+    let ((g, gc), (n, nc)) = (Policy::Gather.goals(&sc), Policy::Nearest.goals(&sc));
+    assert_eq!((gc, g[0], g[2]), (nc, n[0], n[2]));
+    // The catcher within 0.3 (at 0.25): chaser 0 (1.1 west) heads for 0.27 west of the target,
+    // chaser 2 (0.7 south) for 0.27 south of it, each along its own bearing.
+    sc.world.movers[1].pos = v(0.25, 0.0);
+    let (goals, catcher) = Policy::Gather.goals(&sc);
+    assert_eq!(catcher, Some(1));
+    assert!(goals[0].distance(v(0.23, 0.0)) < 1e-12, "{:?}", goals[0]);
+    assert!(goals[2].distance(v(0.5, -0.27)) < 1e-12, "{:?}", goals[2]);
+    assert_eq!(goals[1], v(0.5, 0.0));
+    // A standing target brings them in too, the catcher 0.5 away.
+    sc.world.movers[1].pos = v(0.0, 0.0);
+    sc.world.movers[3].speed = 0.0;
+    let (goals, _) = Policy::Gather.goals(&sc);
+    assert!(goals[0].distance(v(0.23, 0.0)) < 1e-12, "{:?}", goals[0]);
+    assert!(goals[2].distance(v(0.5, -0.27)) < 1e-12, "{:?}", goals[2]);
+    // A holder already inside 0.27 (chaser 2 at 0.25, the catcher at 0.2) stays where it is.
+    sc.world.movers[1].pos = v(0.3, 0.0);
+    sc.world.movers[2].pos = v(0.5, -0.25);
+    let (goals, catcher) = Policy::Gather.goals(&sc);
+    assert_eq!((catcher, goals[2]), (Some(1), v(0.5, -0.25)));
+}
+
+#[test]
 fn a_still_team_stands_and_earns_its_distance_terms_by_hand() {
     // fixed1, a target at rest at (0, 0.1): the chasers stand 0.6325, 0.4 and 0.5831 from it
     // (|(-0.6, 0.2)|, |(0, 0.4)|, |(0.5, -0.3)|), overlap nothing and keep off the bound, so
     // each of the 50 steps is worth -0.1 times their mean distance.
-    let mut cfg = Config::preset("browser").unwrap();
+    let mut cfg = Config::preset("touch").unwrap();
     cfg.task.start = Start::Fixed1;
     cfg.task.target = TargetBehaviour::Static;
     let d = [0.4f64.hypot(0.0), 0.6f64.hypot(0.2), 0.5f64.hypot(0.3)];
@@ -202,7 +235,7 @@ fn the_return_terms_add_up_and_r2_counts_the_obstacle_contacts() {
     // The nearest team on random starts touches obstacles on the way in. Replay the same
     // episodes here and count chaser-steps in obstacle contact from the world itself: r2's
     // term must be -2 times that count per chaser and episode.
-    let mut cfg = Config::preset("browser").unwrap();
+    let mut cfg = Config::preset("touch").unwrap();
     cfg.task.start = Start::Random;
     let (episodes, seed) = (20, 3);
     let ev = evaluate(&cfg, episodes, seed, false, |sc, _| {
@@ -246,7 +279,9 @@ fn the_return_terms_add_up_and_r2_counts_the_obstacle_contacts() {
 fn unknown_policies_are_refused_by_name() {
     let err = Policy::parse("swarm").unwrap_err().to_string();
     assert!(
-        err.contains("--policy = swarm is not one of still, greedy, encircle, nearest, close"),
+        err.contains(
+            "--policy = swarm is not one of still, greedy, encircle, nearest, close, gather"
+        ),
         "{err}"
     );
 }
@@ -254,9 +289,9 @@ fn unknown_policies_are_refused_by_name() {
 #[test]
 fn greedy_rushes_fixed1_under_touch_and_the_evaluation_counts_team_catches() {
     // The rush the task issue describes, on the target as it was before the task's calibration
-    // (the `browser` preset's, for now): chaser 2 starts 0.4 from a target at rest and touches
+    // (the `touch` preset's): chaser 2 starts 0.4 from a target at rest and touches
     // it before the target is up to speed, in every episode (fixed starts, seeded noise).
-    let mut cfg = Config::preset("browser").unwrap();
+    let mut cfg = Config::preset("touch").unwrap();
     cfg.task.start = Start::Fixed1;
     cfg.task.criterion = Criterion::Touch;
     let ev = evaluate(&cfg, 10, 3, false, |sc, _| Ok(Policy::Greedy.actions(sc))).unwrap();

@@ -18,7 +18,7 @@ fn train(out: &Path, seed: &str, cfg: &Path) -> std::process::Output {
             "--episodes",
             "12",
         ])
-        .args(["--seed", seed, "--preset", "browser", "--config"])
+        .args(["--seed", seed, "--preset", "touch", "--config"])
         .arg(cfg)
         .arg("--out")
         .arg(out)

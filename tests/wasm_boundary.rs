@@ -11,7 +11,10 @@ const FRAME_LEN: usize = 5 + 6 * 5;
 fn playground_trains_in_chunks_and_exports_rows_of_the_schema_width() {
     use maddpg_e::metrics::{column, METRIC_COLUMNS};
     use maddpg_e::wasm::Playground;
-    let overrides = r#"{"train": {"episodes": 3, "batch_size": 32, "learning_starts": 64, "update_every": 10}}"#;
+    // The browser preset, shrunk: two demonstration episodes of the nearest script, then the
+    // actors with DAgger's labels (its cloning and label terms run in wasm too).
+    let overrides = r#"{"train": {"episodes": 3, "batch_size": 32, "learning_starts": 32,
+        "update_every": 10, "demo_episodes": 2, "demo_batch": 16}}"#;
     let s: serde_json::Value = serde_json::from_str(&schema()).unwrap();
     assert_eq!(s["frame"]["len"].as_u64().unwrap() as usize, FRAME_LEN);
     assert_eq!(
@@ -90,7 +93,7 @@ fn a_playground_of_five_chasers_exports_its_own_layout() {
     use maddpg_e::wasm::Playground;
     let five = r#"{"world": {"chasers": 5}, "task": {"start": "random"},
         "train": {"episodes": 2, "batch_size": 16, "learning_starts": 40}}"#;
-    let mut pg = Playground::new("browser", five).unwrap();
+    let mut pg = Playground::new("touch", five).unwrap();
     let s: serde_json::Value = serde_json::from_str(&pg.schema_json()).unwrap();
     let len = 5 + 8 * 5; // 5 chasers, the target, 2 obstacles
     assert_eq!(s["frame"]["len"].as_u64().unwrap() as usize, len);
@@ -105,8 +108,8 @@ fn a_playground_of_five_chasers_exports_its_own_layout() {
     assert_eq!(pg.play_step(0.0, 1.0).unwrap().len(), len);
     // A model of this world does not load into the paper's, and says why.
     let bytes = pg.save_model().unwrap();
-    let mut paper = Playground::new("browser", "{}").unwrap();
+    let mut paper = Playground::new("touch", "{}").unwrap();
     assert!(paper.load_model(&bytes).is_err());
     // Table 3's fixed starts place 3 chasers.
-    assert!(Playground::new("browser", r#"{"world": {"chasers": 5}}"#).is_err());
+    assert!(Playground::new("touch", r#"{"world": {"chasers": 5}}"#).is_err());
 }

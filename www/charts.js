@@ -71,12 +71,30 @@ function bucket(x, ys) {
   return [mean(x), ...ys.map(mean)];
 }
 
-function markPlugin(getMarks) {
+/**
+ * Dashed lines where a slider changed, and a shaded band over the run's demonstration episodes
+ * (`train.demo_episodes`: a scripted team plays them, so their success is the script's).
+ */
+function markPlugin(getMarks, getDemos) {
   return {
     hooks: {
       draw: (u) => {
         const { ctx } = u;
         ctx.save();
+        const demos = getDemos();
+        if (demos > 0 && u.scales.x.max > 1) { // not on a chart with no episodes yet
+          const x0 = Math.max(u.bbox.left, u.valToPos(0, 'x', true));
+          const x1 = Math.min(u.bbox.left + u.bbox.width, u.valToPos(demos, 'x', true));
+          if (x1 > x0) {
+            ctx.fillStyle = 'rgba(138, 92, 214, 0.08)';
+            ctx.fillRect(x0, u.bbox.top, x1 - x0, u.bbox.height);
+            ctx.fillStyle = '#6b4aa8';
+            ctx.font = `${Math.round(11 * devicePixelRatio)}px sans-serif`;
+            ctx.textAlign = 'left';
+            ctx.textBaseline = 'top';
+            ctx.fillText('script demonstrations', x0 + 4, u.bbox.top + 4 * devicePixelRatio);
+          }
+        }
         ctx.strokeStyle = '#8a5cd6';
         ctx.setLineDash([4, 4]);
         ctx.lineWidth = 1.5;
@@ -221,6 +239,7 @@ export class Charts {
     this.onHover = onHover;
     this.plots = {};
     this.marks = [];
+    this.demos = 0; // episodes played by the demonstrating script (train.demo_episodes)
     this.runs = [];
     this.signature = '';
     this.reference = null;
@@ -274,7 +293,7 @@ export class Charts {
       axes: [{ label: 'episode' }, ...axes],
       legend: { live: true },
       cursor: { sync: { key: 'episodes' } },
-      plugins: [markPlugin(() => this.marks), referencePlugin(() => this.referenceCurves(key), refScale)],
+      plugins: [markPlugin(() => this.marks, () => this.demos), referencePlugin(() => this.referenceCurves(key), refScale)],
       hooks: {
         setCursor: [
           (u) => {

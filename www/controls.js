@@ -27,6 +27,10 @@ export function renderPresets(table, presets) {
     ['learning starts', (c) => c.train.learning_starts], ['actor lr', (c) => c.train.actor_lr],
     ['critic lr', (c) => c.train.critic_lr], ['γ', (c) => c.train.gamma], ['τ', (c) => c.train.tau],
     ['T (steps)', (c) => c.task.episode_len], ['search criterion', (c) => c.task.criterion],
+    ['demonstrations (episodes, script)', (c) => `${c.train.demo_episodes}, ${c.train.demo_policy}`],
+    ['imitation weights (cloning, DAgger)', (c) => `${c.train.demo_bc}, ${c.train.dagger}`],
+    ['observation (frame, target, catcher flag)', (c) => `${c.task.obs_frame}, ${c.task.obs_target}, ${c.task.obs_catcher}`],
+    ['chaser action', (c) => c.task.chaser_action],
   ];
   table.innerHTML = `<tr><th></th><th>browser</th><th>paper</th></tr>${rows
     .map(([k, f]) => `<tr><td>${k}</td><td>${f(presets.browser)}</td><td>${f(presets.paper)}</td></tr>`)

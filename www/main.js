@@ -149,6 +149,7 @@ function onWorker(i, m) {
       if (!state.schema || JSON.stringify(state.schema.frame) !== JSON.stringify(m.schema.frame)) init(m.schema);
       if (i === viewIndex()) {
         state.config = m.config;
+        charts.demos = m.config.train.demo_episodes;
         noticeDropped();
       }
       state.runs[i] = new Run(state.runNames[i], m.schema.metrics.columns);

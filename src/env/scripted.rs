@@ -18,7 +18,10 @@
 //! - `close`: `encircle`'s closing from the first step, without the ring's forming: the nearest
 //!   chaser goes in, the other two brake onto the tighter ring around the target and keep clear
 //!   of it. A team whose two holders end near the catch (a team catch, two chasers within 0.3)
-//!   with one switch fewer than `encircle` for a network to clone (README "DAgger").
+//!   with one switch fewer than `encircle` for a network to clone (README "DAgger");
+//! - `gather`: `nearest` while the catcher is on its way; once it is within 0.3 of the target
+//!   (or the target stands), the other two come straight in to 0.27 of the target, so that the
+//!   catch is the team's (README "The holders come in late").
 //!
 //! ```
 //! use maddpg_e::config::Config;
@@ -45,6 +48,10 @@ const RING: f64 = 0.35;
 /// The ring the two holding chasers keep while the third goes in: more than two chaser radii
 /// (0.15) from the catcher on the target, so that eq. 15's no-overlap clause holds.
 const HOLD: f64 = 0.25;
+/// How near the target `gather`'s holders come: inside a team catch's 0.3.
+const GATHER: f64 = 0.27;
+/// `gather`'s holders come in once the catcher is this near the target.
+const GATHER_AT: f64 = 0.3;
 /// A chaser this close to its station counts as in place.
 const IN_PLACE: f64 = 0.12;
 /// Holders keep this far from the catcher (two chaser radii, 0.15, and a margin).
@@ -64,10 +71,11 @@ pub enum Policy {
     Encircle,
     Nearest,
     Close,
+    Gather,
 }
 
 impl Policy {
-    /// Parses `still`, `greedy`, `encircle`, `nearest` or `close`.
+    /// Parses `still`, `greedy`, `encircle`, `nearest`, `close` or `gather`.
     pub fn parse(name: &str) -> Result<Policy> {
         match name {
             "still" => Ok(Policy::Still),
@@ -75,8 +83,9 @@ impl Policy {
             "encircle" => Ok(Policy::Encircle),
             "nearest" => Ok(Policy::Nearest),
             "close" => Ok(Policy::Close),
+            "gather" => Ok(Policy::Gather),
             other => Err(Error::Input(format!(
-                "--policy = {other} is not one of still, greedy, encircle, nearest, close"
+                "--policy = {other} is not one of still, greedy, encircle, nearest, close, gather"
             ))),
         }
     }
@@ -89,6 +98,7 @@ impl Policy {
             Policy::Greedy => (vec![sc.world.target().pos; n], None),
             Policy::Encircle => encircle_goals(sc, false),
             Policy::Close => encircle_goals(sc, true),
+            Policy::Gather => gather_goals(sc),
             // The others' goal is where they stand: they brake and keep clear.
             Policy::Nearest => (
                 sc.world.chasers().iter().map(|m| m.pos).collect(),
@@ -198,6 +208,34 @@ fn encircle_goals(sc: &Scenario, closing: bool) -> (Vec<DVec2>, Option<usize>) {
             .collect(),
         Some(catcher),
     )
+}
+
+/// `gather`: `nearest` until the catch is near, then the holders come in. The nearest chaser
+/// goes in; the others stand where they are (the evading target flees whatever approaches, and
+/// a holder that follows it drives it out of where the standing holders pen it) until the
+/// catcher is within `GATHER_AT` of the target or the target stands, and then each comes
+/// straight in from where it is to `GATHER` from the target, to be part of the catch.
+fn gather_goals(sc: &Scenario) -> (Vec<DVec2>, Option<usize>) {
+    let w = &sc.world;
+    let t = w.target().pos;
+    let catcher = w.nearest_chaser();
+    let come_in = w.movers[catcher].pos.distance(t) <= GATHER_AT || w.target().speed < STANDING;
+    let goals = w
+        .chasers()
+        .iter()
+        .enumerate()
+        .map(|(i, m)| {
+            let off = m.pos - t;
+            if i == catcher {
+                t
+            } else if come_in && off.length() > GATHER {
+                t + off.normalize_or_zero() * GATHER
+            } else {
+                m.pos
+            }
+        })
+        .collect();
+    (goals, Some(catcher))
 }
 
 /// The station of each chaser: the permutation with the shortest total way, the first such

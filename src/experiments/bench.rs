@@ -7,7 +7,7 @@
 //! | `env_steps_per_s` | full environment steps (evading target, rewards, observations), random chaser actions |
 //! | `update_rounds_per_s` | `{"1024": .., "256": ..}`: critics, actors and targets of all chasers, random batches |
 //! | `act_us` | one action for each of the three chasers (batch 1), microseconds |
-//! | `episode_ms` | one training episode of the `browser` preset after the warm-up, updates included |
+//! | `episode_ms` | one training episode of the `touch` preset (the `browser` preset until the task issue, kept for comparable numbers) after the warm-up, updates included |
 //! | `icm_bonus_us` | MADDPG-ICM's curiosity bonus of one step for the three chasers (fast engine), microseconds |
 //! | `icm_bonus_candle_us` | the same on candle (`train.icm.fast = false`), microseconds |
 //! | `icm_update_ms` | one update of the three curiosity modules at batch 1024 (fast engine), milliseconds |
@@ -233,8 +233,8 @@ pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
     let icm_update_ms = time_update(true)?;
     let icm_update_candle_ms = time_update(false)?;
 
-    // One training episode of the browser preset, past the warm-up, updates included.
-    let mut bcfg = Config::preset("browser")?;
+    // One training episode of the `touch` preset, past the warm-up, updates included.
+    let mut bcfg = Config::preset("touch")?;
     bcfg.train.episodes = 1_000_000;
     let mut tr = Trainer::new(bcfg)?;
     while tr.updates() == 0 {

@@ -11,7 +11,7 @@
 //! ```
 //! use maddpg_e::config::Config;
 //! use maddpg_e::trainer::Trainer;
-//! let mut cfg = Config::preset("browser").unwrap();
+//! let mut cfg = Config::preset("touch").unwrap();
 //! cfg.train.episodes = 4;
 //! let (mut a, mut b) = (Trainer::new(cfg.clone()).unwrap(), Trainer::new(cfg).unwrap());
 //! a.run_episode().unwrap();

@@ -9,7 +9,7 @@
 //! ```
 //! use maddpg_e::config::Config;
 //! use maddpg_e::trainer::Trainer;
-//! let mut cfg = Config::preset("browser").unwrap();
+//! let mut cfg = Config::preset("touch").unwrap();
 //! cfg.train.episodes = 2;
 //! let mut tr = Trainer::new(cfg).unwrap();
 //! while !tr.finished() {
@@ -284,6 +284,7 @@ impl Trainer {
                 DemoPolicy::Encircle => Policy::Encircle,
                 DemoPolicy::Nearest => Policy::Nearest,
                 DemoPolicy::Close => Policy::Close,
+                DemoPolicy::Gather => Policy::Gather,
             };
             let acts = script.actions(&self.sc);
             acts.iter()

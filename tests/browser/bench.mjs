@@ -3,7 +3,11 @@
 // reaches 60 %, or the preset's episodes run out. Reports env steps/s and update rounds/s, the
 // wall time to 60 %, and the 95th percentile of requestAnimationFrame intervals while training.
 // With BENCH_TO_END=1 the run goes on to its end and the report adds the lowest rolling success
-// after the first 60 % (`min_after_60pct`): the task issue's "stays above it to the end".
+// after the first 60 % (`min_after_60pct`): the task issue's "stays above it to the end". A
+// preset with demonstrations (the browser preset's first 500 episodes are the nearest script's)
+// reaches 60 % on the script's episodes; `learners` gives the same from the full per-episode
+// series over the windows of 100 that start after the last demonstration: the first episode
+// at 60 %, its time (the first sample past it), the lowest after it and the last.
 import { serve, browser } from './harness.mjs';
 
 const LIMIT_MS = Number(process.env.BENCH_LIMIT_MS || 15 * 60 * 1000);
@@ -20,6 +24,7 @@ try {
   let minAfter = null;
   let last = null;
   const rates = [];
+  const timeline = []; // [seconds, episodes] per sample
   while (Date.now() - t0 < LIMIT_MS) {
     await page.waitForTimeout(1000);
     last = await page.evaluate(() => {
@@ -35,6 +40,7 @@ try {
       };
     });
     if (last.stepsPerSec) rates.push(last);
+    timeline.push([(Date.now() - t0) / 1000, last.episodes]);
     if (reached !== null) minAfter = Math.min(minAfter, last.success100);
     if (last.episodes >= 100 && last.success100 >= 0.6 && reached === null) {
       reached = { seconds: (Date.now() - t0) / 1000, episodes: last.episodes };
@@ -43,13 +49,39 @@ try {
     }
     if (last.finished) break;
   }
+  const { scores, demos } = await page.evaluate(() => {
+    const s = window.__playground;
+    return { scores: Array.from(s.runs[0].data.score), demos: s.schema.presets.browser.train.demo_episodes };
+  });
+  let learners = null;
+  if (toEnd && scores.length >= demos + 100) {
+    const ok = scores.map((x) => (x > 0 ? 1 : 0));
+    let first = null;
+    let min = null;
+    let rolling = 0;
+    for (let i = demos; i < ok.length; i++) {
+      rolling += ok[i] - (i - 100 >= demos ? ok[i - 100] : 0);
+      if (i - demos + 1 < 100) continue;
+      const r = rolling / 100;
+      if (first === null && r >= 0.6) { first = i + 1; min = r; }
+      if (first !== null) min = Math.min(min, r);
+    }
+    const at = first && timeline.find(([, n]) => n >= first);
+    learners = {
+      demo_episodes: demos,
+      first_60pct_episode: first,
+      first_60pct_seconds: at ? at[0] : null,
+      min_after: min,
+      at_end: rolling / 100,
+    };
+  }
   const raf = await page.evaluate(() => window.__playground.rafIntervals.slice(-1000));
   raf.sort((a, b) => a - b);
   const p95 = raf[Math.floor(0.95 * (raf.length - 1))];
   const mean = (k) => rates.reduce((s, r) => s + r[k], 0) / Math.max(1, rates.length);
   console.log(JSON.stringify({
     reached_60pct: reached,
-    ...(toEnd ? { min_after_60pct: minAfter } : {}),
+    ...(toEnd ? { min_after_60pct: minAfter, learners } : {}),
     final: last,
     mean_steps_per_sec: Math.round(mean('stepsPerSec')),
     mean_updates_per_sec: Number(mean('updatesPerSec').toFixed(1)),

@@ -52,8 +52,11 @@ test('the reference curves are drawn before any training, with a sentence under 
       xmax: s.charts.plots.reward.scales.x.max,
       sentence: document.querySelector('.chart-ref').textContent,
       shipped: s.reference.algorithms['maddpg-e'].episode.length,
+      demos: s.charts.demos,
     };
   });
+  // The browser preset's 500 demonstration episodes are shaded: their success is the script's.
+  assert.equal(info.demos, 500);
   assert.equal(info.episodes, 0);
   assert.deepEqual(info.algos, ['maddpg', 'maddpg-e', 'maddpg-icm']);
   assert.ok(info.xmax >= 3000, `x spans the reference (${info.xmax})`);
@@ -193,10 +196,12 @@ test('the emotion sandbox gives eqs. 10-14 for a clicked sequence', async () => 
   await close();
 });
 
-test('the shipped reference is the one gather wrote into results/', () => {
-  const shipped = fs.readFileSync(path.join(WWW, 'public/reference/fixed1.json'), 'utf8');
-  const made = fs.readFileSync(path.join(WWW, '../results/browser-fixed1/reference.json'), 'utf8');
-  assert.equal(shipped, made);
+test('the shipped references are the ones gather wrote into results/', () => {
+  for (const e of ['fixed1', 'fixed2', 'random']) {
+    const shipped = fs.readFileSync(path.join(WWW, `public/reference/${e}.json`), 'utf8');
+    const made = fs.readFileSync(path.join(WWW, `../results/page-${e}/reference.json`), 'utf8');
+    assert.equal(shipped, made, e);
+  }
 });
 
 test('the paper-scale panel draws each committed comparison, and says which are not run yet', async () => {

@@ -17,7 +17,7 @@ cleanup() {
 trap cleanup EXIT
 export RAYON_NUM_THREADS=1
 export PATH=$PATH:/usr/sbin:/sbin
-REQ=(--preset browser --experiment fixed1 --episodes 120 --seeds 1,2 --algos maddpg-e,maddpg
+REQ=(--preset touch --experiment fixed1 --episodes 120 --seeds 1,2 --algos maddpg-e,maddpg
      --set train.batch_size=32 --set train.learning_starts=64 --set train.update_every=10)
 passed=0; failed=0
 check() { # name, dir

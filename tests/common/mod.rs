@@ -30,11 +30,11 @@ pub fn random_batch(size: usize, seed: u64, terminal_every: usize) -> Batch {
     rb.sample(size, &mut rng)
 }
 
-/// The `browser` preset's MADDPG on random starts for `episodes` episodes that never update,
+/// The `touch` preset's MADDPG on random starts for `episodes` episodes that never update,
 /// so that two runs which differ in one option take the same steps.
 #[allow(dead_code)] // not every test crate runs a trainer
 pub fn frozen_config(episodes: usize, seed: u64) -> maddpg_e::config::Config {
-    let mut cfg = maddpg_e::config::Config::preset("browser").unwrap();
+    let mut cfg = maddpg_e::config::Config::preset("touch").unwrap();
     cfg.train.algorithm = maddpg_e::config::Algorithm::Maddpg;
     cfg.train.episodes = episodes;
     cfg.train.learning_starts = 1_000_000;

@@ -210,7 +210,8 @@ pub struct TrainConfig {
     /// the target, the others stand clear; README "Who lands": it contains as often, and is a
     /// smoother map to clone), `close` (the nearest lands, the others hold a ring around the
     /// target: `encircle` without the ring's forming; README "DAgger") or `gather` (`nearest`
-    /// until the catcher is within 0.3, then the others come in to 0.27: a team catch).
+    /// until the catcher is within 0.3, then the others come in to 0.27: a team catch) or
+    /// `flank` (`gather`, but a holder beyond the target from the catcher comes in at once).
     pub demo_policy: DemoPolicy,
     /// The exploration noise of the demonstration episodes, as a multiple of the schedule's
     /// sigma: 1 (the default) adds the same noise as the actors get; 0 stores the script's
@@ -572,6 +573,8 @@ pub enum DemoPolicy {
     Close,
     /// `nearest` until the catcher is within 0.3, then the others come in to 0.27.
     Gather,
+    /// `gather`, with a holder on the far side of the target coming in at once.
+    Flank,
 }
 
 /// How a chaser observes where the target is (the `target_pos` and `target_seen` fields).

@@ -204,6 +204,26 @@ fn gather_holds_like_nearest_until_the_catcher_is_near_then_comes_in_to_0_27() {
 }
 
 #[test]
+fn flank_sends_the_holder_beyond_the_target_in_at_once() {
+    let v = DVec2::new;
+    // The catcher (1) 0.5 west of a running target: chaser 0, west too, waits as under
+    // gather; chaser 2, south-east (bearing 135 degrees from the catcher's), comes in to 0.27.
+    let mut sc = at(
+        [v(-0.6, 0.0), v(0.0, 0.0), v(1.0, -0.5)],
+        v(0.5, 0.0),
+        [0.0; 4],
+    );
+    sc.world.movers[3].speed = 1.0;
+    let (goals, catcher) = Policy::Flank.goals(&sc);
+    assert_eq!(catcher, Some(1));
+    assert_eq!(goals[0], v(-0.6, 0.0));
+    let s = 0.27 / 2f64.sqrt();
+    assert!(goals[2].distance(v(0.5 + s, -s)) < 1e-12, "{:?}", goals[2]);
+    // Under gather it waits.
+    assert_eq!(Policy::Gather.goals(&sc).0[2], v(1.0, -0.5));
+}
+
+#[test]
 fn a_still_team_stands_and_earns_its_distance_terms_by_hand() {
     // fixed1, a target at rest at (0, 0.1): the chasers stand 0.6325, 0.4 and 0.5831 from it
     // (|(-0.6, 0.2)|, |(0, 0.4)|, |(0.5, -0.3)|), overlap nothing and keep off the bound, so
@@ -280,7 +300,7 @@ fn unknown_policies_are_refused_by_name() {
     let err = Policy::parse("swarm").unwrap_err().to_string();
     assert!(
         err.contains(
-            "--policy = swarm is not one of still, greedy, encircle, nearest, close, gather"
+            "--policy = swarm is not one of still, greedy, encircle, nearest, close, gather, flank"
         ),
         "{err}"
     );

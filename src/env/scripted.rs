@@ -21,7 +21,9 @@
 //!   with one switch fewer than `encircle` for a network to clone (README "DAgger");
 //! - `gather`: `nearest` while the catcher is on its way; once it is within 0.3 of the target
 //!   (or the target stands), the other two come straight in to 0.27 of the target, so that the
-//!   catch is the team's (README "The holders come in late").
+//!   catch is the team's (README "The holders come in late");
+//! - `flank`: `gather`, but a holder on the far side of the target from the catcher comes in
+//!   at once, into the target's way out.
 //!
 //! ```
 //! use maddpg_e::config::Config;
@@ -72,10 +74,11 @@ pub enum Policy {
     Nearest,
     Close,
     Gather,
+    Flank,
 }
 
 impl Policy {
-    /// Parses `still`, `greedy`, `encircle`, `nearest`, `close` or `gather`.
+    /// Parses `still`, `greedy`, `encircle`, `nearest`, `close`, `gather` or `flank`.
     pub fn parse(name: &str) -> Result<Policy> {
         match name {
             "still" => Ok(Policy::Still),
@@ -84,8 +87,9 @@ impl Policy {
             "nearest" => Ok(Policy::Nearest),
             "close" => Ok(Policy::Close),
             "gather" => Ok(Policy::Gather),
+            "flank" => Ok(Policy::Flank),
             other => Err(Error::Input(format!(
-                "--policy = {other} is not one of still, greedy, encircle, nearest, close, gather"
+                "--policy = {other} is not one of still, greedy, encircle, nearest, close, gather, flank"
             ))),
         }
     }
@@ -98,7 +102,8 @@ impl Policy {
             Policy::Greedy => (vec![sc.world.target().pos; n], None),
             Policy::Encircle => encircle_goals(sc, false),
             Policy::Close => encircle_goals(sc, true),
-            Policy::Gather => gather_goals(sc),
+            Policy::Gather => gather_goals(sc, false),
+            Policy::Flank => gather_goals(sc, true),
             // The others' goal is where they stand: they brake and keep clear.
             Policy::Nearest => (
                 sc.world.chasers().iter().map(|m| m.pos).collect(),
@@ -215,11 +220,16 @@ fn encircle_goals(sc: &Scenario, closing: bool) -> (Vec<DVec2>, Option<usize>) {
 /// a holder that follows it drives it out of where the standing holders pen it) until the
 /// catcher is within `GATHER_AT` of the target or the target stands, and then each comes
 /// straight in from where it is to `GATHER` from the target, to be part of the catch.
-fn gather_goals(sc: &Scenario) -> (Vec<DVec2>, Option<usize>) {
+/// `flank` (`flanking`): a holder on the far side of the target from the catcher (its bearing
+/// from the target more than 90 degrees from the catcher's) comes in at once, into the way the
+/// catcher drives the target; only those on the catcher's side wait.
+fn gather_goals(sc: &Scenario, flanking: bool) -> (Vec<DVec2>, Option<usize>) {
     let w = &sc.world;
     let t = w.target().pos;
     let catcher = w.nearest_chaser();
-    let come_in = w.movers[catcher].pos.distance(t) <= GATHER_AT || w.target().speed < STANDING;
+    let near = w.movers[catcher].pos.distance(t) <= GATHER_AT || w.target().speed < STANDING;
+    let from_catcher = (w.movers[catcher].pos - t).normalize_or_zero();
+    let come_in = |off: DVec2| near || (flanking && off.dot(from_catcher) < 0.0);
     let goals = w
         .chasers()
         .iter()
@@ -228,7 +238,7 @@ fn gather_goals(sc: &Scenario) -> (Vec<DVec2>, Option<usize>) {
             let off = m.pos - t;
             if i == catcher {
                 t
-            } else if come_in && off.length() > GATHER {
+            } else if come_in(off) && off.length() > GATHER {
                 t + off.normalize_or_zero() * GATHER
             } else {
                 m.pos

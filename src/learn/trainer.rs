@@ -285,6 +285,7 @@ impl Trainer {
                 DemoPolicy::Nearest => Policy::Nearest,
                 DemoPolicy::Close => Policy::Close,
                 DemoPolicy::Gather => Policy::Gather,
+                DemoPolicy::Flank => Policy::Flank,
             };
             let acts = script.actions(&self.sc);
             acts.iter()

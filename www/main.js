@@ -305,6 +305,12 @@ function onSlider(path, value) {
 }
 
 async function loadPretrained() {
+  // The shipped teams were trained with the browser preset; another preset's observation
+  // layout would refuse them.
+  if ($('preset').value !== 'browser') {
+    showError('The pretrained teams are trained with the browser preset: choose it to watch them.');
+    return;
+  }
   const algo = state.compare ? $('follow').value : $('algorithm').value;
   const name = `${algo}-fixed1.safetensors`;
   try {
@@ -493,5 +499,7 @@ wire();
 startRuns();
 showReference();
 showPaperScale($('paper-charts')).then((p) => { state.paper = p; });
-if (!arrival.ok.algo) loadPretrained(); // competent chasers in the first second
+// Competent chasers in the first second, unless the link names an algorithm (a run from
+// scratch) or another preset.
+if (!arrival.ok.algo && $('preset').value === 'browser') loadPretrained();
 requestAnimationFrame(animate);

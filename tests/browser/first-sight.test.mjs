@@ -127,6 +127,16 @@ test('bad links: the page works, and one notice names each dropped parameter and
   }
 });
 
+test('a paper-preset link opens without an error; the pretrained teams then say which preset they need', async () => {
+  const { page, problems, close } = await open('?preset=paper');
+  await page.waitForTimeout(1500);
+  assert.equal(await page.getByTestId('error').textContent(), '');
+  await page.getByTestId('pretrained').click();
+  assert.match(await page.getByTestId('error').textContent(), /trained with the browser preset/);
+  assert.deepEqual(problems, []);
+  await close();
+});
+
 test('a phone-width page has no horizontal scroll', async () => {
   const { page, problems, close } = await open('', { width: 390, height: 844 });
   await page.waitForTimeout(1000);

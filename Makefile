@@ -146,7 +146,7 @@ reference:
 	mkdir -p www/public/reference
 	@for e in fixed1 fixed2 random; do \
 	  target/release/maddpg-e compare --gather results/page-$$e > /dev/null && \
-	  cp results/page-$$e/reference.json www/public/reference/$$e.json; done
+	  cp results/page-$$e/reference.json www/public/reference/$$e.json || exit 1; done
 	@for d in results/paper-*; do [ -f $$d/compare.json ] || continue; \
 	  if ! target/release/maddpg-e compare --gather $$d > /dev/null; then \
 	    echo "reference: $$d skipped"; continue; fi; \

@@ -209,7 +209,7 @@ pub struct TrainConfig {
     /// (the default, the paper's encircling strategy), `nearest` (the nearest chaser lands on
     /// the target, the others stand clear; README "Who lands": it contains as often, and is a
     /// smoother map to clone), `close` (the nearest lands, the others hold a ring around the
-    /// target: `encircle` without the ring's forming; README "DAgger") or `gather` (`nearest`
+    /// target: `encircle` without the ring's forming; README "DAgger"), `gather` (`nearest`
     /// until the catcher is within 0.3, then the others come in to 0.27: a team catch) or
     /// `flank` (`gather`, but a holder beyond the target from the catcher comes in at once).
     pub demo_policy: DemoPolicy,
@@ -917,11 +917,11 @@ impl Config {
     /// flag": chosen on seeds 1-10, reported once on seeds 11-20). It differs from `paper`
     /// (Table 2, SPEC's observations) where a browser tab needs it ([`tab_sized`], and an actor
     /// lr of 1e-3 against Table 2's 1e-2), and where the calibrated task's learners needed it,
-    /// each a deviation in the README's design notes: eq. 15 (`contain`) from the first episode, the chaser's own frame, the
-    /// target's bearing, a speed action, correlated exploration noise (rho 0.7), 500 episodes of
-    /// the `nearest` script as demonstrations with a cloning term (weight 10, 128 rows), that
-    /// script's labels on every step the actors take (DAgger, weight 100, imitated everywhere)
-    /// and the catcher flag in the observation. The task itself, the evading target and
+    /// each a deviation in the README's design notes: eq. 15 (`contain`) from the first
+    /// episode, the chaser's own frame, the target's bearing, a speed action, correlated
+    /// exploration noise (rho 0.7), 500 episodes of the `nearest` script as demonstrations
+    /// with a cloning term (weight 10, 128 rows), that script's labels on every step the actors
+    /// take (DAgger, weight 100, imitated everywhere) and the catcher flag in the observation. The task itself, the evading target and
     /// eq. 15's window, is `paper`'s. `touch` is the `browser` preset as it was before: DDPG's
     /// learning rates, MPE's collision test and the target from before the calibration.
     ///

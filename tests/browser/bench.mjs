@@ -51,7 +51,7 @@ try {
   }
   const { scores, demos } = await page.evaluate(() => {
     const s = window.__playground;
-    return { scores: Array.from(s.runs[0].data.score), demos: s.schema.presets.browser.train.demo_episodes };
+    return { scores: Array.from(s.runs[0].data.score), demos: s.config.train.demo_episodes };
   });
   let learners = null;
   if (toEnd && scores.length >= demos + 100) {

@@ -160,7 +160,8 @@ pub struct TrainConfig {
     pub actor_reg: f64,
     /// Hidden width of actors and critics; SPEC 4 and openai/maddpg: 64.
     pub hidden: usize,
-    /// Exploration noise sigma at the start; SPEC 4: 0.3.
+    /// Exploration noise sigma at the start; SPEC 4: 0.3 (the `browser` preset: 0.15, README "Half
+    /// the noise after the demonstrations").
     pub noise_start: f64,
     /// Exploration noise sigma after the decay; SPEC 4: 0.05.
     pub noise_end: f64,
@@ -407,8 +408,10 @@ pub struct WorldConfig {
 }
 
 impl WorldConfig {
-    /// How many of each body.
-    pub fn team(&self) -> crate::world::Team {
+    /// How many of each body, without the observation's layout (`obs_catcher` is false): for
+    /// what the bodies alone size (frames, the target's observation, the start's placing).
+    /// Anything sized by a chaser's observation takes [`Config::team`].
+    pub fn counts(&self) -> crate::world::Team {
         crate::world::Team {
             chasers: self.chasers,
             obstacles: self.obstacles,
@@ -902,7 +905,7 @@ impl Config {
     pub fn team(&self) -> crate::world::Team {
         crate::world::Team {
             obs_catcher: self.task.obs_catcher,
-            ..self.world.team()
+            ..self.world.counts()
         }
     }
 
@@ -930,7 +933,7 @@ impl Config {
     /// let b = Config::preset("browser").unwrap();
     /// assert_eq!(b.task.criterion, Criterion::Contain);
     /// assert_eq!(b.task.evade.lookahead, Config::default().task.evade.lookahead);
-    /// assert!(b.task.obs_catcher && b.train.dagger == 100.0);
+    /// assert!(b.task.obs_catcher && b.train.dagger == 100.0 && b.train.noise_start == 0.15);
     /// let t = Config::preset("touch").unwrap();
     /// assert_eq!((t.task.criterion, t.train.episodes), (Criterion::Touch, 3_000));
     /// ```
@@ -945,6 +948,9 @@ impl Config {
                 // README "The target's bearing and a speed action": noise that lasts about
                 // 1 / (1 - rho) = 3 steps, so that a push (braking, a turn) has an effect.
                 t.noise_corr = 0.7;
+                // README "Half the noise after the demonstrations": sigma from 0.15, so that
+                // the page's rolling success holds past the handover to the actors.
+                t.noise_start = 0.15;
                 // README "Eq. 15 from the first episode": no ramp (the paper's eq. 15 throughout).
                 t.success_ramp = 0;
                 // README "Demonstrations imitated" and "DAgger with the nearest script's labels".

@@ -148,16 +148,16 @@ fn the_page_ships_the_reference_gather_wrote() {
     );
 }
 
-/// The `browser` preset is the configuration the task issue reported on seeds 11-20: every
-/// committed run of that report was made with it, field for field, but for its own algorithm,
-/// start and seed.
+/// The `browser` preset is the configuration the task issue reported on seeds 11-20 (the page's
+/// reference curves, results/page-E): every committed run of that report was made with it,
+/// field for field, but for its own algorithm, start and seed.
 #[test]
 fn the_browser_preset_is_the_reported_configuration() {
     use maddpg_e::config::Config;
     let preset = Config::preset("browser").unwrap();
     let mut runs = 0;
     for e in ["fixed1", "fixed2", "random"] {
-        let dir = root().join(format!("results/report-dagger-flag-near-noqf-{e}"));
+        let dir = root().join(format!("results/page-{e}"));
         let algos = std::fs::read_dir(&dir).unwrap().filter_map(|d| d.ok());
         for algo in algos.filter(|d| d.path().is_dir()) {
             for run in std::fs::read_dir(algo.path())

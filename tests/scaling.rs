@@ -306,7 +306,7 @@ fn small_and_large_worlds_train_resume_and_keep_their_size() {
             c.evaluate(2, 5, true).unwrap(),
         );
         assert_eq!(ea.frames, ec.frames, "{what}: checkpoint");
-        assert_eq!(ea.frames.len() % frame_len(cfg.world.team()), 0);
+        assert_eq!(ea.frames.len() % frame_len(cfg.world.counts()), 0);
         // ...and is refused, in words, by a run of another.
         let mut other = Trainer::new(Config::preset("touch").unwrap()).unwrap();
         let err = other.load_checkpoint(&bytes).unwrap_err().to_string();
@@ -326,7 +326,7 @@ fn scripted_teams_play_every_size() {
         for policy in [Policy::Greedy, Policy::Encircle, Policy::Nearest] {
             let ev = evaluate(&cfg, 3, 1, true, |sc, _| Ok(policy.actions(sc))).unwrap();
             assert_eq!(ev.episodes, 3);
-            let len = frame_len(cfg.world.team());
+            let len = frame_len(cfg.world.counts());
             assert!(ev.frames.len() >= 2 * len && ev.frames.len() % len == 0);
         }
         // The encircling team takes one station per chaser, each a different one.

@@ -31,6 +31,7 @@ export function renderPresets(table, presets) {
     ['imitation weights (cloning, DAgger)', (c) => `${c.train.demo_bc}, ${c.train.dagger}`],
     ['observation (frame, target, catcher flag)', (c) => `${c.task.obs_frame}, ${c.task.obs_target}, ${c.task.obs_catcher}`],
     ['chaser action', (c) => c.task.chaser_action],
+    ['exploration σ (start → end, correlation)', (c) => `${c.train.noise_start} → ${c.train.noise_end}, ${c.train.noise_corr}`],
   ];
   table.innerHTML = `<tr><th></th><th>browser</th><th>paper</th></tr>${rows
     .map(([k, f]) => `<tr><td>${k}</td><td>${f(presets.browser)}</td><td>${f(presets.paper)}</td></tr>`)

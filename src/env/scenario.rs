@@ -298,7 +298,7 @@ impl Scenario {
             self.cfg.task.random_mover_box,
             self.cfg.task.random_obstacle_box,
         );
-        let team = w.team();
+        let team = w.counts();
         let mut placed: Vec<(DVec2, f64)> = Vec::with_capacity(team.entities());
         let mut draw = |b: f64, r: f64, placed: &mut Vec<(DVec2, f64)>| {
             // A generous bound on tries: the default geometry needs a handful; an absurd config

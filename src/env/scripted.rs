@@ -77,6 +77,20 @@ pub enum Policy {
     Flank,
 }
 
+impl From<crate::config::DemoPolicy> for Policy {
+    /// The script a `train.demo_policy` names (every demonstrating script is one of these).
+    fn from(d: crate::config::DemoPolicy) -> Policy {
+        use crate::config::DemoPolicy as D;
+        match d {
+            D::Encircle => Policy::Encircle,
+            D::Nearest => Policy::Nearest,
+            D::Close => Policy::Close,
+            D::Gather => Policy::Gather,
+            D::Flank => Policy::Flank,
+        }
+    }
+}
+
 impl Policy {
     /// Parses `still`, `greedy`, `encircle`, `nearest`, `close`, `gather` or `flank`.
     pub fn parse(name: &str) -> Result<Policy> {

@@ -137,9 +137,9 @@ impl World {
         }
     }
 
-    /// How many of each body.
-    pub fn team(&self) -> Team {
-        self.cfg.team()
+    /// How many of each body ([`WorldConfig::counts`]: without the observation's layout).
+    pub fn counts(&self) -> Team {
+        self.cfg.counts()
     }
 
     /// Index of the target among the movers (after the last chaser).

@@ -29,7 +29,7 @@
 //! let mut sc = Scenario::new(&cfg);
 //! sc.reset(&mut Rng::new(1)); // fixed1: nobody touches the target, which is inside 0.9
 //! assert_eq!(prey_reward(&sc), 0.0);
-//! let mut o = vec![0.0; prey_obs_dim(cfg.world.team())];
+//! let mut o = vec![0.0; prey_obs_dim(cfg.world.counts())];
 //! observe_prey(&sc, &mut o);
 //! assert_eq!(&o[3..5], &[sc.world.movers[3].pos.x as f32, sc.world.movers[3].pos.y as f32]);
 //! ```

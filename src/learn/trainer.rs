@@ -20,7 +20,7 @@
 //! assert_eq!(rows[0].episode, 1);
 //! ```
 
-use crate::config::{Algorithm, Config, DemoPolicy, Engine, RewardMode, TargetBehaviour, Timing};
+use crate::config::{Algorithm, Config, Engine, RewardMode, TargetBehaviour, Timing};
 use crate::emotion::Emotion;
 use crate::error::Result;
 use crate::frame::push_frame;
@@ -280,14 +280,7 @@ impl Trainer {
         let sigma = self.sums.sigma * if demo { self.cfg.train.demo_noise } else { 1.0 };
         // train.dagger: the script's action for this state, stored as the step's label.
         let script = (demo || self.replay.labelled()).then(|| {
-            let script = match self.cfg.train.demo_policy {
-                DemoPolicy::Encircle => Policy::Encircle,
-                DemoPolicy::Nearest => Policy::Nearest,
-                DemoPolicy::Close => Policy::Close,
-                DemoPolicy::Gather => Policy::Gather,
-                DemoPolicy::Flank => Policy::Flank,
-            };
-            let acts = script.actions(&self.sc);
+            let acts = Policy::from(self.cfg.train.demo_policy).actions(&self.sc);
             acts.iter()
                 .flatten()
                 .map(|&a| a as f32)
@@ -628,7 +621,7 @@ impl Trainer {
         // A learned target plays its final actor, without noise, as the chasers do.
         let target = |sc: &Scenario| match &self.prey {
             Some(prey) => {
-                let mut o = vec![0.0; prey_obs_dim(sc.world.team())];
+                let mut o = vec![0.0; prey_obs_dim(sc.world.counts())];
                 observe_prey(sc, &mut o);
                 Ok(Some(prey.act(&o)?.map(|x| x as f64)))
             }

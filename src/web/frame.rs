@@ -71,7 +71,7 @@ pub fn push_frame(sc: &Scenario, episode: usize, out: Option<&StepOutcome>, buf:
     buf.push(out.map_or(0.0, |o| mask(&o.searched)));
     buf.push(out.map_or(0.0, |o| mask(&o.fear)));
     buf.push(out.map_or(0.0, |o| o.terminated as u8 as f32));
-    for e in 0..w.team().entities() {
+    for e in 0..w.counts().entities() {
         let p = w.position(e);
         let (heading, speed) = if e < w.movers.len() {
             (w.movers[e].heading, w.movers[e].speed)

@@ -97,11 +97,12 @@ enum Command {
         model: Option<PathBuf>,
         /// A scripted team instead of a model: still (every chaser brakes and stands), greedy
         /// (straight at the target), encircle, nearest (the nearest chaser goes in, the
-        /// others stand), or close (the nearest goes in, the others take a ring around the
-        /// target).
+        /// others stand), close (the nearest goes in, the others take a ring around the
+        /// target), gather (nearest, then the others come in once the catcher is within 0.3)
+        /// or flank (gather, with a holder beyond the target coming in at once).
         #[arg(long)]
         policy: Option<String>,
-        /// With --policy: the preset whose task is played (paper or browser).
+        /// With --policy: the preset whose task is played (paper, browser or touch).
         #[arg(long, default_value = "paper", requires = "policy")]
         preset: String,
         /// One config field, as key.path=value; may be repeated. With --model it overrides the
@@ -167,7 +168,8 @@ struct ConfigArgs {
     /// Episodes (default: the preset's).
     #[arg(long)]
     episodes: Option<usize>,
-    /// paper (Table 2) or browser.
+    /// paper (Table 2), browser (what the page trains) or touch (the browser preset before the
+    /// task issue's calibration).
     #[arg(long, default_value = "paper")]
     preset: String,
     /// A JSON file of config fields to override over the preset.

@@ -43,12 +43,15 @@ fn main() {
     for s in &args {
         cfg = cfg.set(s).unwrap();
     }
-    let team = cfg.world.team();
+    let team = cfg.world.counts();
     let (n, od0) = (team.chasers, obs_dim(team));
     // RANK=1: each chaser's observation gains one float, 1 if it is the chaser nearest the
     // target (the catcher of both scripts), else 0.
     let rank = std::env::var("RANK").is_ok();
-    let od = od0 + rank as usize;
+    // CATCHD=1: and one more, the catcher's distance to the target (what `gather` and `flank`
+    // switch on: the holders come in once it is within 0.3).
+    let catchd = std::env::var("CATCHD").is_ok();
+    let od = od0 + rank as usize + catchd as usize;
     let observe_all = |sc: &Scenario, out: &mut Vec<f32>| {
         let mut raw = vec![0f32; n * od0];
         observe(sc, &mut raw);
@@ -60,6 +63,9 @@ fn main() {
             out.extend_from_slice(&raw[i * od0..(i + 1) * od0]);
             if rank {
                 out.push((i == nearest) as u8 as f32);
+            }
+            if catchd {
+                out.push(d[nearest] as f32);
             }
         }
     };
@@ -181,8 +187,9 @@ fn main() {
         })
         .unwrap();
         println!(
-            "round {round}: {rows} rows, final mse {last:.4}, clone greedy success {}",
-            ev.successes as f64 / 200.0
+            "round {round}: {rows} rows, final mse {last:.4}, clone greedy success {}, team share {:.2}",
+            ev.successes as f64 / 200.0,
+            ev.team_catches as f64 / ev.successes.max(1) as f64
         );
     }
 }

@@ -17,10 +17,8 @@ OUT=${OUT:-runs/noise}
 # $C $D before the extras).
 C="--preset browser"
 D=""
-for s in 030 015 010; do
-  n="--set train.noise_start=0.${s#0}"
-  [ "$s" = 030 ] && n="--set train.noise_start=0.3"
-  for ex in fixed1 random fixed2; do run noise-ns$s-$ex $ex 1-10 $A $n; done
+for s in 030 015 010; do # the name's digits are sigma's: 030 is 0.30
+  for ex in fixed1 random fixed2; do run noise-ns$s-$ex $ex 1-10 $A --set train.noise_start=0.${s#0}; done
 done
 # MADDPG-E alone, fixed1 (the page's defaults): sigma from 0.2, and 0.3 decaying over 30 %
 run noise-ns020-fixed1 fixed1 1-10 maddpg-e --set train.noise_start=0.2

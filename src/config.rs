@@ -212,7 +212,9 @@ pub struct TrainConfig {
     /// smoother map to clone), `close` (the nearest lands, the others hold a ring around the
     /// target: `encircle` without the ring's forming; README "DAgger"), `gather` (`nearest`
     /// until the catcher is within 0.3, then the others come in to 0.27: a team catch) or
-    /// `flank` (`gather`, but a holder beyond the target from the catcher comes in at once).
+    /// `flank` (`gather`, but a holder beyond the target from the catcher comes in at once) or
+    /// `wait` (`gather`, but the catcher stands off at 0.3 until a holder is within 0.28: the
+    /// team's catch on every start; README "A catcher that waits").
     pub demo_policy: DemoPolicy,
     /// The exploration noise of the demonstration episodes, as a multiple of the schedule's
     /// sigma: 1 (the default) adds the same noise as the actors get; 0 stores the script's
@@ -578,6 +580,8 @@ pub enum DemoPolicy {
     Gather,
     /// `gather`, with a holder on the far side of the target coming in at once.
     Flank,
+    /// `gather`, with the catcher standing off at 0.3 until a holder is within 0.28.
+    Wait,
 }
 
 /// How a chaser observes where the target is (the `target_pos` and `target_seen` fields).
@@ -917,15 +921,16 @@ impl Config {
     /// A preset by name (see [`PRESETS`]).
     ///
     /// `browser` is the configuration the task issue kept (README Measurements, "The catcher
-    /// flag" and "Half the noise after the demonstrations": each chosen on seeds 1-10, reported
-    /// once on seeds 11-20). It differs from `paper` (Table 2, SPEC's observations) where a
+    /// flag", "Half the noise after the demonstrations" and "A catcher that waits": each chosen
+    /// on seeds 1-10, reported once on seeds 11-20). It differs from `paper` (Table 2, SPEC's observations) where a
     /// browser tab needs it ([`tab_sized`], and an actor lr of 1e-3 against Table 2's 1e-2),
     /// and where the calibrated task's learners needed it, each a deviation in the README's
     /// design notes: eq. 15 (`contain`) from the first episode, the chaser's own frame, the
     /// target's bearing, a speed action, correlated exploration noise (rho 0.7) from sigma 0.15
-    /// rather than 0.3, 500 episodes of the `nearest` script as demonstrations with a cloning
-    /// term (weight 10, 128 rows), that script's labels on every step the actors take (DAgger,
-    /// weight 100, imitated everywhere) and the catcher flag in the observation. The task
+    /// rather than 0.3, 500 episodes of the `wait` script (the catcher stands off until a
+    /// holder is in) as demonstrations with a cloning term (weight 10, 128 rows), that script's
+    /// labels on every step the actors take (DAgger, weight 100, imitated everywhere) and the
+    /// catcher flag in the observation. The task
     /// itself, the evading target and eq. 15's window, is `paper`'s. `touch` is the `browser` preset as it was before: DDPG's
     /// learning rates, MPE's collision test and the target from before the calibration.
     ///
@@ -935,6 +940,7 @@ impl Config {
     /// assert_eq!(b.task.criterion, Criterion::Contain);
     /// assert_eq!(b.task.evade.lookahead, Config::default().task.evade.lookahead);
     /// assert!(b.task.obs_catcher && b.train.dagger == 100.0 && b.train.noise_start == 0.15);
+    /// assert_eq!(b.train.demo_policy, maddpg_e::config::DemoPolicy::Wait);
     /// let t = Config::preset("touch").unwrap();
     /// assert_eq!((t.task.criterion, t.train.episodes), (Criterion::Touch, 3_000));
     /// ```
@@ -954,11 +960,12 @@ impl Config {
                 t.noise_start = 0.15;
                 // README "Eq. 15 from the first episode": no ramp (the paper's eq. 15 throughout).
                 t.success_ramp = 0;
-                // README "Demonstrations imitated" and "DAgger with the nearest script's labels".
+                // README "Demonstrations imitated", "DAgger with the nearest script's labels" and
+                // "A catcher that waits": the `wait` script's, so that the catch is the team's.
                 t.demo_episodes = 500;
                 t.demo_bc = 10.0;
                 t.demo_batch = 128;
-                t.demo_policy = DemoPolicy::Nearest;
+                t.demo_policy = DemoPolicy::Wait;
                 t.demo_q_filter = false;
                 t.dagger = 100.0;
                 let k = &mut c.task;

@@ -224,6 +224,67 @@ fn flank_sends_the_holder_beyond_the_target_in_at_once() {
 }
 
 #[test]
+fn wait_stands_the_catcher_off_at_0_3_until_a_holder_is_within_0_28() {
+    let v = DVec2::new;
+    // The catcher (1) 0.5 west of a running target, the holders far: it heads for 0.3 west
+    // of the target, not for the target; the holders do as under gather (they stand).
+    let mut sc = at(
+        [v(-0.6, 0.0), v(0.0, 0.0), v(0.5, -0.7)],
+        v(0.5, 0.0),
+        [0.0; 4],
+    );
+    sc.world.movers[3].speed = 1.0;
+    let ((w, wc), (g, gc)) = (Policy::Wait.goals(&sc), Policy::Gather.goals(&sc));
+    assert_eq!((wc, w[0], w[2]), (gc, g[0], g[2]));
+    assert_eq!(wc, Some(1));
+    assert!(w[1].distance(v(0.2, 0.0)) < 1e-12, "{:?}", w[1]);
+    // Nearer than 0.3 (at 0.25) it stands where it is rather than backing off; the holders
+    // start in (gather's catcher is within 0.3).
+    sc.world.movers[1].pos = v(0.25, 0.0);
+    let (w, _) = Policy::Wait.goals(&sc);
+    assert_eq!(w[1], v(0.25, 0.0));
+    assert!(w[2].distance(v(0.5, -0.27)) < 1e-12, "{:?}", w[2]);
+    assert_ne!(Policy::Wait.actions(&sc)[1], Policy::Gather.actions(&sc)[1]);
+    // Standing, it turns to face the target: facing north with the target east, a right turn
+    // of 90 degrees at full rate (eq. 4: 5 rad/s * 0.1 s a step), at the speed of a chaser that
+    // brakes (the same as nearest's standing holders, which do not turn).
+    sc.world.movers[1].heading = std::f64::consts::FRAC_PI_2;
+    let (a, n) = (Policy::Wait.actions(&sc), Policy::Nearest.actions(&sc));
+    assert_eq!(a[1][0], -1.0);
+    assert_eq!(n[0], [0.0, n[0][1]]);
+    assert_eq!(a[1][1], n[0][1]);
+    sc.world.movers[1].heading = 0.0;
+    // A holder at 0.29 does not release it; within 0.28 one does: then wait is gather, actions and
+    // all (the catcher lands).
+    sc.world.movers[2].pos = v(0.5, -0.29);
+    assert_eq!(Policy::Wait.goals(&sc).0[1], v(0.25, 0.0));
+    sc.world.movers[2].pos = v(0.5, -0.279);
+    assert_eq!(Policy::Wait.goals(&sc), Policy::Gather.goals(&sc));
+    assert_eq!(Policy::Wait.actions(&sc), Policy::Gather.actions(&sc));
+    // Over the episode's last 5 steps (45 of 50) it goes in whatever the holders do.
+    sc.world.movers[2].pos = v(0.5, -0.7);
+    sc.t = 44;
+    assert_eq!(Policy::Wait.goals(&sc).0[1], v(0.25, 0.0));
+    sc.t = 45;
+    assert_eq!(Policy::Wait.goals(&sc).0[1], v(0.5, 0.0));
+    assert_eq!(Policy::Wait.actions(&sc), Policy::Gather.actions(&sc));
+}
+
+#[test]
+fn wait_makes_the_team_catch_fixed2_where_gather_catches_alone() {
+    // fixed2 on the browser preset: chaser 0 starts 0.25 from a target against the wall and
+    // rushes it alone under gather; under wait it stands until a holder is in, and every catch
+    // is the team's (two chasers within 0.3).
+    let mut cfg = Config::preset("browser").unwrap();
+    cfg.task.start = Start::Fixed2;
+    let run = |p: Policy| evaluate(&cfg, 10, 3, false, |sc, _| Ok(p.actions(sc))).unwrap();
+    let (g, w) = (run(Policy::Gather), run(Policy::Wait));
+    assert_eq!((g.successes, g.team_catches), (10, 0));
+    assert_eq!((w.successes, w.team_catches), (10, 10));
+    assert!(w.mean_search_time > g.mean_search_time);
+}
+
+#[test]
 fn a_still_team_stands_and_earns_its_distance_terms_by_hand() {
     // fixed1, a target at rest at (0, 0.1): the chasers stand 0.6325, 0.4 and 0.5831 from it
     // (|(-0.6, 0.2)|, |(0, 0.4)|, |(0.5, -0.3)|), overlap nothing and keep off the bound, so
@@ -300,7 +361,7 @@ fn unknown_policies_are_refused_by_name() {
     let err = Policy::parse("swarm").unwrap_err().to_string();
     assert!(
         err.contains(
-            "--policy = swarm is not one of still, greedy, encircle, nearest, close, gather, flank"
+            "--policy = swarm is not one of still, greedy, encircle, nearest, close, gather, flank, wait"
         ),
         "{err}"
     );

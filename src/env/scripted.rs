@@ -23,7 +23,11 @@
 //!   (or the target stands), the other two come straight in to 0.27 of the target, so that the
 //!   catch is the team's (README "The holders come in late");
 //! - `flank`: `gather`, but a holder on the far side of the target from the catcher comes in
-//!   at once, into the target's way out.
+//!   at once, into the target's way out;
+//! - `wait`: `gather`, but the catcher stands off at 0.3 from the target until a holder is
+//!   within 0.28 of it (or step 45), and only then lands: the catch is the team's even where
+//!   one chaser's rush would make it alone (README "A catcher that waits"). Its chasers that
+//!   stand turn on the spot to face the target.
 //!
 //! ```
 //! use maddpg_e::config::Config;
@@ -54,6 +58,15 @@ const HOLD: f64 = 0.25;
 const GATHER: f64 = 0.27;
 /// `gather`'s holders come in once the catcher is this near the target.
 const GATHER_AT: f64 = 0.3;
+/// `wait`'s catcher stands off this far from the target (at `GATHER_AT`, so that the holders
+/// start in as it gets there) until a holder is in.
+const WAIT_AT: f64 = GATHER_AT;
+/// A holder this near the target lets `wait`'s catcher go in: inside a team catch's 0.3, so
+/// that it is still within 0.3 when the catcher lands.
+const WAIT_IN: f64 = 0.28;
+/// `wait`'s catcher goes in whatever the holders do over an episode's last this many steps
+/// (from step 45 of 50; from 0.3 it lands in 3-4).
+const WAIT_LAST: usize = 5;
 /// A chaser this close to its station counts as in place.
 const IN_PLACE: f64 = 0.12;
 /// Holders keep this far from the catcher (two chaser radii, 0.15, and a margin).
@@ -75,6 +88,7 @@ pub enum Policy {
     Close,
     Gather,
     Flank,
+    Wait,
 }
 
 impl From<crate::config::DemoPolicy> for Policy {
@@ -87,12 +101,13 @@ impl From<crate::config::DemoPolicy> for Policy {
             D::Close => Policy::Close,
             D::Gather => Policy::Gather,
             D::Flank => Policy::Flank,
+            D::Wait => Policy::Wait,
         }
     }
 }
 
 impl Policy {
-    /// Parses `still`, `greedy`, `encircle`, `nearest`, `close`, `gather` or `flank`.
+    /// Parses `still`, `greedy`, `encircle`, `nearest`, `close`, `gather`, `flank` or `wait`.
     pub fn parse(name: &str) -> Result<Policy> {
         match name {
             "still" => Ok(Policy::Still),
@@ -102,8 +117,9 @@ impl Policy {
             "close" => Ok(Policy::Close),
             "gather" => Ok(Policy::Gather),
             "flank" => Ok(Policy::Flank),
+            "wait" => Ok(Policy::Wait),
             other => Err(Error::Input(format!(
-                "--policy = {other} is not one of still, greedy, encircle, nearest, close, gather, flank"
+                "--policy = {other} is not one of still, greedy, encircle, nearest, close, gather, flank, wait"
             ))),
         }
     }
@@ -118,6 +134,7 @@ impl Policy {
             Policy::Close => encircle_goals(sc, true),
             Policy::Gather => gather_goals(sc, false),
             Policy::Flank => gather_goals(sc, true),
+            Policy::Wait => wait_goals(sc),
             // The others' goal is where they stand: they brake and keep clear.
             Policy::Nearest => (
                 sc.world.chasers().iter().map(|m| m.pos).collect(),
@@ -136,10 +153,17 @@ impl Policy {
         (0..goals.len())
             .map(|i| {
                 let p = sc.world.movers[i].pos;
-                if catcher == Some(i) {
+                if catcher == Some(i) && (self != Policy::Wait || released(sc)) {
                     return arrive(sc, i);
                 }
-                let mut dir = (goals[i] - p).normalize_or_zero() + avoid_obstacles(sc, p);
+                // `wait`'s chasers that stand turn to face the target, so that the turn they are
+                // taught does not jump when they set off (README "A catcher that waits").
+                let to = if self == Policy::Wait && goals[i] == p {
+                    sc.world.target().pos - p
+                } else {
+                    goals[i] - p
+                };
+                let mut dir = to.normalize_or_zero() + avoid_obstacles(sc, p);
                 if let Some(k) = catcher {
                     // Holders keep clear of the catcher: eq. 15 fails if it overlaps a teammate.
                     let away = p - sc.world.movers[k].pos;
@@ -260,6 +284,40 @@ fn gather_goals(sc: &Scenario, flanking: bool) -> (Vec<DVec2>, Option<usize>) {
         })
         .collect();
     (goals, Some(catcher))
+}
+
+/// `wait`: whether the catcher may go in: a holder is within [`WAIT_IN`] of the target (the
+/// catch will be the team's), or the episode is nearly over (its last [`WAIT_LAST`] steps; a
+/// catcher that waited to the end would catch nothing).
+fn released(sc: &Scenario) -> bool {
+    let w = &sc.world;
+    let t = w.target().pos;
+    let catcher = w.nearest_chaser();
+    let holder_in = w
+        .chasers()
+        .iter()
+        .enumerate()
+        .any(|(i, m)| i != catcher && m.pos.distance(t) <= WAIT_IN);
+    holder_in || sc.t + WAIT_LAST >= sc.cfg.task.episode_len
+}
+
+/// `wait`: `gather`, but until [`released`] the catcher stands off at [`WAIT_AT`] from the
+/// target instead of landing on it. It comes no nearer, and where it already is nearer it
+/// stands where it is rather than backing off (on `fixed2` it starts at 0.25 from a target
+/// hemmed in against the wall, and backing off lets it out).
+fn wait_goals(sc: &Scenario) -> (Vec<DVec2>, Option<usize>) {
+    let (mut goals, catcher) = gather_goals(sc, false);
+    if let (Some(k), false) = (catcher, released(sc)) {
+        let w = &sc.world;
+        let t = w.target().pos;
+        let p = w.movers[k].pos;
+        goals[k] = if p.distance(t) > WAIT_AT {
+            t + (p - t).normalize_or_zero() * WAIT_AT
+        } else {
+            p
+        };
+    }
+    (goals, catcher)
 }
 
 /// The station of each chaser: the permutation with the shortest total way, the first such

@@ -4,7 +4,7 @@
 // wall time to 60 %, and the 95th percentile of requestAnimationFrame intervals while training.
 // With BENCH_TO_END=1 the run goes on to its end and the report adds the lowest rolling success
 // after the first 60 % (`min_after_60pct`): the task issue's "stays above it to the end". A
-// preset with demonstrations (the browser preset's first 500 episodes are the nearest script's)
+// preset with demonstrations (the browser preset's first 500 episodes are the wait script's)
 // reaches 60 % on the script's episodes; `learners` gives the same from the full per-episode
 // series over the windows of 100 that start after the last demonstration: the first episode
 // at 60 %, its time (the first sample past it), the lowest after it and the last.

@@ -98,8 +98,9 @@ enum Command {
         /// A scripted team instead of a model: still (every chaser brakes and stands), greedy
         /// (straight at the target), encircle, nearest (the nearest chaser goes in, the
         /// others stand), close (the nearest goes in, the others take a ring around the
-        /// target), gather (nearest, then the others come in once the catcher is within 0.3)
-        /// or flank (gather, with a holder beyond the target coming in at once).
+        /// target), gather (nearest, then the others come in once the catcher is within 0.3),
+        /// flank (gather, with a holder beyond the target coming in at once) or wait (gather,
+        /// with the catcher standing off at 0.3 until a holder is within 0.28).
         #[arg(long)]
         policy: Option<String>,
         /// With --policy: the preset whose task is played (paper, browser or touch).

@@ -14,6 +14,13 @@ mod run;
 
 #[cfg(not(target_arch = "wasm32"))]
 fn main() {
+    // A reader that closes the pipe early (`compare --plan | head -1`) ends the process as it
+    // ends `ls | head`, rather than making the next print panic with a backtrace.
+    #[cfg(unix)]
+    // SAFETY: setting a signal's disposition to its default before any thread is started.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     std::process::exit(cli::main());
 }
 

@@ -51,7 +51,10 @@ fn main() {
     // CATCHD=1: and one more, the catcher's distance to the target (what `gather` and `flank`
     // switch on: the holders come in once it is within 0.3).
     let catchd = std::env::var("CATCHD").is_ok();
-    let od = od0 + rank as usize + catchd as usize;
+    // HOLDIN=1: and one more, 1 if a chaser other than the catcher is within 0.28 of the
+    // target (what releases `wait`'s catcher).
+    let holdin = std::env::var("HOLDIN").is_ok();
+    let od = od0 + rank as usize + catchd as usize + holdin as usize;
     let observe_all = |sc: &Scenario, out: &mut Vec<f32>| {
         let mut raw = vec![0f32; n * od0];
         observe(sc, &mut raw);
@@ -66,6 +69,9 @@ fn main() {
             }
             if catchd {
                 out.push(d[nearest] as f32);
+            }
+            if holdin {
+                out.push((0..n).any(|j| j != nearest && d[j] <= 0.28) as u8 as f32);
             }
         }
     };

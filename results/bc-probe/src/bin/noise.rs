@@ -12,7 +12,8 @@ fn main() {
     for s in &sets {
         cfg = cfg.set(s).unwrap();
     }
-    for pol in [Policy::Encircle, Policy::Nearest] {
+    let pols = std::env::var("POLICIES").unwrap_or("encircle,nearest".into());
+    for pol in pols.split(',').map(|p| Policy::parse(p).unwrap()) {
         for sigma in [0.0, 0.05, 0.1, 0.2, 0.3] {
             for which in [0usize, 1] {
                 // 0: both action components, 1: speed only

@@ -170,16 +170,24 @@ fn nearest_sends_the_nearest_chaser_and_the_others_stand() {
     assert!(a[1][1] > 0.0, "the catcher moves: {:?}", a[1]);
 }
 
-#[test]
-fn gather_holds_like_nearest_until_the_catcher_is_near_then_comes_in_to_0_27() {
+/// A running target at (0.5, 0), its nearest chaser (1) 0.5 west of it, the others 1.1 west
+/// and 0.7 south.
+fn catcher_west_of_a_running_target() -> Scenario {
     let v = DVec2::new;
-    // A running target 0.5 from its nearest chaser (1): the others stand, as under nearest.
     let mut sc = at(
         [v(-0.6, 0.0), v(0.0, 0.0), v(0.5, -0.7)],
         v(0.5, 0.0),
         [0.0; 4],
     );
     sc.world.movers[3].speed = 1.0;
+    sc
+}
+
+#[test]
+fn gather_holds_like_nearest_until_the_catcher_is_near_then_comes_in_to_0_27() {
+    let v = DVec2::new;
+    // A running target 0.5 from its nearest chaser (1): the others stand, as under nearest.
+    let mut sc = catcher_west_of_a_running_target();
     let ((g, gc), (n, nc)) = (Policy::Gather.goals(&sc), Policy::Nearest.goals(&sc));
     assert_eq!((gc, g[0], g[2]), (nc, n[0], n[2]));
     // The catcher within 0.3 (at 0.25): chaser 0 (1.1 west) heads for 0.27 west of the target,
@@ -228,12 +236,7 @@ fn wait_stands_the_catcher_off_at_0_3_until_a_holder_is_within_0_28() {
     let v = DVec2::new;
     // The catcher (1) 0.5 west of a running target, the holders far: it heads for 0.3 west
     // of the target, not for the target; the holders do as under gather (they stand).
-    let mut sc = at(
-        [v(-0.6, 0.0), v(0.0, 0.0), v(0.5, -0.7)],
-        v(0.5, 0.0),
-        [0.0; 4],
-    );
-    sc.world.movers[3].speed = 1.0;
+    let mut sc = catcher_west_of_a_running_target();
     let ((w, wc), (g, gc)) = (Policy::Wait.goals(&sc), Policy::Gather.goals(&sc));
     assert_eq!((wc, w[0], w[2]), (gc, g[0], g[2]));
     assert_eq!(wc, Some(1));

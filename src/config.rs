@@ -211,7 +211,7 @@ pub struct TrainConfig {
     /// the target, the others stand clear; README "Who lands": it contains as often, and is a
     /// smoother map to clone), `close` (the nearest lands, the others hold a ring around the
     /// target: `encircle` without the ring's forming; README "DAgger"), `gather` (`nearest`
-    /// until the catcher is within 0.3, then the others come in to 0.27: a team catch) or
+    /// until the catcher is within 0.3, then the others come in to 0.27: a team catch),
     /// `flank` (`gather`, but a holder beyond the target from the catcher comes in at once) or
     /// `wait` (`gather`, but the catcher stands off at 0.3 until a holder is within 0.28: the
     /// team's catch on every start; README "A catcher that waits").
@@ -920,19 +920,19 @@ impl Config {
 
     /// A preset by name (see [`PRESETS`]).
     ///
-    /// `browser` is the configuration the task issue kept (README Measurements, "The catcher
-    /// flag", "Half the noise after the demonstrations" and "A catcher that waits": each chosen
-    /// on seeds 1-10, reported once on seeds 11-20). It differs from `paper` (Table 2, SPEC's observations) where a
-    /// browser tab needs it ([`tab_sized`], and an actor lr of 1e-3 against Table 2's 1e-2),
-    /// and where the calibrated task's learners needed it, each a deviation in the README's
+    /// `browser` is the configuration the task issue kept (README Measurements, "The catcher flag",
+    /// "Half the noise after the demonstrations" and "A catcher that waits": each chosen on seeds
+    /// 1-10, reported once on seeds 11-20). It differs from `paper` (Table 2, SPEC's observations)
+    /// where a browser tab needs it ([`tab_sized`], and an actor lr of 1e-3 against Table 2's
+    /// 1e-2), and where the calibrated task's learners needed it, each a deviation in the README's
     /// design notes: eq. 15 (`contain`) from the first episode, the chaser's own frame, the
     /// target's bearing, a speed action, correlated exploration noise (rho 0.7) from sigma 0.15
-    /// rather than 0.3, 500 episodes of the `wait` script (the catcher stands off until a
-    /// holder is in) as demonstrations with a cloning term (weight 10, 128 rows), that script's
-    /// labels on every step the actors take (DAgger, weight 100, imitated everywhere) and the
-    /// catcher flag in the observation. The task
-    /// itself, the evading target and eq. 15's window, is `paper`'s. `touch` is the `browser` preset as it was before: DDPG's
-    /// learning rates, MPE's collision test and the target from before the calibration.
+    /// rather than 0.3, 500 episodes of the `wait` script (the catcher stands off until a holder is
+    /// in) as demonstrations with a cloning term (weight 10, 128 rows), that script's labels on
+    /// every step the actors take (DAgger, weight 100, imitated everywhere) and the catcher flag in
+    /// the observation. The task itself, the evading target and eq. 15's window, is `paper`'s.
+    /// `touch` is the `browser` preset as it was before: DDPG's learning rates, MPE's collision
+    /// test and the target from before the calibration.
     ///
     /// ```
     /// use maddpg_e::config::{Config, Criterion};

@@ -4,7 +4,8 @@
 # and from 0.1, all three algorithms on the tuning seeds 1-10 (results/noise-NAME-E); then the
 # preset with 0.15 (kept) on the report seeds 11-20, the page's reference curves until "A
 # catcher that waits" (results/report-near-noise015-E, once results/page-E). Each comparison
-# runs in OUT/NAME and resumes there if it was interrupted; copy its small files into results/ (no episodes.csv, no networks), and the learners' windows
+# runs in OUT/NAME and resumes there if it was interrupted; copy its small files into
+# results/ (no episodes.csv, no networks), and the learners' windows
 # (results/windows.py, which needs the episodes.csv files) beside them.
 #
 # Usage (from the repository root, after `cargo build --release --bin maddpg-e`):

@@ -17,7 +17,8 @@
 set -euo pipefail
 OUT=${OUT:-runs}
 . "$(dirname "$0")/lib.sh"
-# The browser preset with only the script changed (lib.sh's run() passes $C $D before the extras).
+# The browser preset (lib.sh's run() passes $C $D before the extras). The tuning runs name the
+# script with --set, as they were made before the preset taught it; the config is the same.
 C="--preset browser"
 D=""
 for ex in fixed1 fixed2 random; do run wait-$ex $ex 1-10 maddpg-e --set train.demo_policy=wait; done

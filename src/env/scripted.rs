@@ -25,7 +25,7 @@
 //! - `flank`: `gather`, but a holder on the far side of the target from the catcher comes in
 //!   at once, into the target's way out;
 //! - `wait`: `gather`, but the catcher stands off at 0.3 from the target until a holder is
-//!   within 0.28 of it (or step 45), and only then lands: the catch is the team's even where
+//!   within 0.28 of it (or over the episode's last 5 steps), and only then lands: the catch is the team's even where
 //!   one chaser's rush would make it alone (README "A catcher that waits"). Its chasers that
 //!   stand turn on the spot to face the target.
 //!
@@ -153,7 +153,7 @@ impl Policy {
         (0..goals.len())
             .map(|i| {
                 let p = sc.world.movers[i].pos;
-                if catcher == Some(i) && (self != Policy::Wait || released(sc)) {
+                if catcher == Some(i) && (self != Policy::Wait || released(sc, i)) {
                     return arrive(sc, i);
                 }
                 // `wait`'s chasers that stand turn to face the target, so that the turn they are
@@ -286,13 +286,12 @@ fn gather_goals(sc: &Scenario, flanking: bool) -> (Vec<DVec2>, Option<usize>) {
     (goals, Some(catcher))
 }
 
-/// `wait`: whether the catcher may go in: a holder is within [`WAIT_IN`] of the target (the
+/// `wait`: whether `catcher` may go in: a holder is within [`WAIT_IN`] of the target (the
 /// catch will be the team's), or the episode is nearly over (its last [`WAIT_LAST`] steps; a
 /// catcher that waited to the end would catch nothing).
-fn released(sc: &Scenario) -> bool {
+fn released(sc: &Scenario, catcher: usize) -> bool {
     let w = &sc.world;
     let t = w.target().pos;
-    let catcher = w.nearest_chaser();
     let holder_in = w
         .chasers()
         .iter()
@@ -307,7 +306,7 @@ fn released(sc: &Scenario) -> bool {
 /// hemmed in against the wall, and backing off lets it out).
 fn wait_goals(sc: &Scenario) -> (Vec<DVec2>, Option<usize>) {
     let (mut goals, catcher) = gather_goals(sc, false);
-    if let (Some(k), false) = (catcher, released(sc)) {
+    if let Some(k) = catcher.filter(|&k| !released(sc, k)) {
         let w = &sc.world;
         let t = w.target().pos;
         let p = w.movers[k].pos;

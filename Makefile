@@ -16,8 +16,8 @@ PY := $(VENV)/bin/python
 
 .PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm bench-scaling bench-ratios \
         test-browser tools-chromium tools-cluster test-cluster \
-        mpe2-fixtures native bench-env bench-update learn-browser bench-browser bench-first-chart reference results bench \
-        ablations ablations-table
+        mpe2-fixtures native bench-env bench-update bench-browser bench-first-chart reference results bench \
+        ablations mpe2-fixtures-commit
 
 serve: tools pkg
 	cd www && npx vite --port $(PORT)
@@ -75,20 +75,22 @@ dist: tools pkg
 	cd www && npx vite build --logLevel warn
 
 # --- tests ---------------------------------------------------------------------------------
-# The real MPE2 is the oracle: regenerate its fixtures before the Rust tests compare with them.
+# The real MPE2 is the oracle: fresh fixtures under target/ (MPE2_CASES) before the Rust tests
+# compare with them, so that a clean checkout stays clean. `make mpe2-fixtures-commit` refreshes
+# the committed copy that the wasm build compiles in.
+MPE2_CASES := target/mpe2/cases.json
 mpe2-fixtures: $(VENV)/.installed
+	@mkdir -p $(dir $(MPE2_CASES))
+	$(PY) tests/python/mpe2_oracle.py $(MPE2_CASES)
+
+mpe2-fixtures-commit: $(VENV)/.installed
 	$(PY) tests/python/mpe2_oracle.py tests/fixtures/mpe2/cases.json
 
 check-fmt:
 	cargo fmt --check
 
 test-rust: tools-cluster
-	RAYON_NUM_THREADS=1 cargo test --no-fail-fast
-	@# The committed ablation table is the one its script makes from the committed comparisons.
-	python3 results/ablations-table.py | diff results/ablations.md - \
-	  || { echo "results/ablations.md is stale: make ablations-table"; exit 1; }
-	python3 -c 'import sys; sys.exit(open("results/ablations.md").read() not in open("docs/RESULTS.md").read())' \
-	  || { echo "docs/RESULTS.md lacks results/ablations.md's table as it stands"; exit 1; }
+	$(if $(wildcard $(MPE2_CASES)),MPE2_CASES=$(abspath $(MPE2_CASES))) RAYON_NUM_THREADS=1 cargo test --no-fail-fast
 
 # compare --plan under GNU parallel and a one-node Slurm cluster started by the script (as root).
 test-cluster: tools-cluster
@@ -124,19 +126,6 @@ bench-env: $(VENV)/.installed native
 	  echo "cycle $$c: $$(tail -1 target/bench-env-ratios.txt)x MPE2" || exit 1; done
 	@$(PY) -c 'import statistics; r = [float(x) for x in open("target/bench-env-ratios.txt")]; print("ratio: %.0fx MPE2 (median of %d cycles, %.0f-%.0f)" % (statistics.median(r), len(r), min(r), max(r)))'
 
-# Issue 3's learning check: every algorithm on fixed1 with the touch preset (the browser preset of
-# that issue), seeds 1-3, both
-# search criteria; one summary line per run in runs/browser-summary.jsonl.
-LEARN_EPISODES ?= 3000
-learn-browser:
-	cargo build --release --quiet --bin maddpg-e
-	@mkdir -p runs && : > runs/browser-summary.jsonl
-	@for a in maddpg-e maddpg maddpg-icm; do for c in touch contain; do for s in 1 2 3; do \
-	  echo "$$a $$c $$s"; done; done; done | xargs -P 2 -L 1 bash -c \
-	  'target/release/maddpg-e train --preset touch --experiment fixed1 --episodes $(LEARN_EPISODES) \
-	     --algo $$0 --criterion $$1 --seed $$2 --out runs/browser-$$0-$$1-s$$2 >> runs/browser-summary.jsonl'
-	@cat runs/browser-summary.jsonl
-
 # The page's reference curves: the browser preset's comparison per experiment in results/page-E
 # (regenerate one with the command in its summary.md), copied as gather wrote it.
 # The paper-scale panel's: each results/paper-E with finished runs, as public/reference/paper-E.json
@@ -168,17 +157,33 @@ results: tools-rust
 	  nice target/release/maddpg-e compare --resume $$d --jobs $(RESULTS_JOBS); done
 
 # The ablations (docs/RESULTS.md): each of SPEC's and the task issue's choices the other way, on
-# fixed1 with the paper preset and seeds 11-13, one resumable comparison per arm in
-# results/ablation-NAME (results/ablations.sh lists the arms; ABLATIONS="touch causal" runs some).
-# ablations-table rewrites results/ablations.md from whatever has been gathered.
+# fixed1 with the paper preset and report seeds 11-13, one resumable `compare` per arm in
+# results/ablation-NAME (planned if missing, then resumed). The baseline arm is
+# results/paper-fixed1 itself. ABLATIONS="touch causal" runs some. Each arm: name, preset,
+# algorithms, config changes (emotion-only changes run MADDPG-E alone; the others do not read
+# the emotion config).
+ABLATION_ARMS := \
+  "phi0|paper|maddpg-e|--set emotion.phi=0" \
+  "delta0|paper|maddpg-e|--set emotion.delta=0" \
+  "omega0|paper|maddpg-e|--set emotion.omega=0" \
+  "k0|paper|maddpg-e|--set emotion.k=0" \
+  "touch|paper|maddpg-e,maddpg|--set task.criterion=touch" \
+  "causal|paper|maddpg-e|--set emotion.timing=causal" \
+  "rho-unclamped|paper|maddpg-e|--set emotion.rho_min=-100 --set emotion.rho_max=100" \
+  "individual|paper|maddpg-e,maddpg|--set reward.mode=individual" \
+  "target-random|paper|maddpg-e,maddpg|--set task.target=random" \
+  "target-learned|paper|maddpg-e,maddpg|--set task.target=learned" \
+  "browser-preset|touch|maddpg-e,maddpg-icm,maddpg|--set task.criterion=contain"
 ABLATIONS ?=
+ABLATION_SEEDS ?= 11-13
 ablations: tools-rust
 	cargo build --release --quiet --bin maddpg-e
-	results/ablations.sh $(ABLATIONS)
-	$(MAKE) --no-print-directory ablations-table
-
-ablations-table:
-	python3 results/ablations-table.py > results/ablations.md
+	@for arm in $(ABLATION_ARMS); do IFS='|' read -r name preset algos sets <<< "$$arm"; \
+	  [ -z "$(ABLATIONS)" ] || [[ " $(ABLATIONS) " == *" $$name "* ]] || continue; \
+	  d=results/ablation-$$name; \
+	  [ -f $$d/compare.json ] || target/release/maddpg-e compare --preset $$preset --experiment fixed1 \
+	    --seeds $(ABLATION_SEEDS) --algos $$algos $$sets --out $$d --plan > /dev/null; \
+	  nice target/release/maddpg-e compare --resume $$d --jobs $(RESULTS_JOBS); done
 
 # The training benchmark, native and wasm under Node, the same workload (src/experiments/bench.rs):
 # target/bench/native.json and target/bench/wasm-node.json, then the wasm/native ratios. With

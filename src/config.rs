@@ -160,8 +160,8 @@ pub struct TrainConfig {
     pub actor_reg: f64,
     /// Hidden width of actors and critics; SPEC 4 and openai/maddpg: 64.
     pub hidden: usize,
-    /// Exploration noise sigma at the start; SPEC 4: 0.3 (the `browser` preset: 0.15, README "Half
-    /// the noise after the demonstrations").
+    /// Exploration noise sigma at the start; SPEC 4: 0.3 (presets that change it: docs/DESIGN.md's
+    /// table).
     pub noise_start: f64,
     /// Exploration noise sigma after the decay; SPEC 4: 0.05.
     pub noise_end: f64,
@@ -171,15 +171,9 @@ pub struct TrainConfig {
     /// `n_t = rho n_{t-1} + sqrt(1 - rho^2) sigma eps_t` within an episode (a discrete
     /// Ornstein-Uhlenbeck process, DDPG's own exploration; Lillicrap et al. 2015), drawn afresh
     /// as `sigma eps` at each episode's first step, so that its spread stays sigma while a
-    /// push (braking, a turn) lasts about `1 / (1 - rho)` steps. 0 (both presets) is SPEC 4's
+    /// push (braking, a turn) lasts about `1 / (1 - rho)` steps. 0 (the default) is SPEC 4's
     /// independent Gaussian noise.
     pub noise_corr: f64,
-    /// n-step returns (Sutton 1988; as in D4PG, Barth-Maron et al. 2018): each stored
-    /// transition carries `sum_{k<n} gamma^k R(t+k)` and bootstraps from `gamma^n Q'` n steps
-    /// on (fewer where the episode ends first), so that a success reaches the critics' targets
-    /// n steps back in one update. It ignores that the later steps' noise was not the actor's
-    /// (no off-policy correction, as in D4PG). 1 (both presets) is SPEC 4's one-step target.
-    pub n_step: usize,
     /// The CLI writes a resumable snapshot every this many episodes. 1,000: about 20-45 s of a
     /// `paper` run and 5-30 s of a `browser` run here, so an interruption loses under a minute.
     /// It changes nothing in the results.
@@ -187,75 +181,36 @@ pub struct TrainConfig {
     /// How an update round is computed: `fast` (hand-written passes, `src/fastmlp.rs`) or
     /// `candle` (candle's ops and autograd). They agree to float rounding, not bit for bit.
     pub engine: Engine,
-    /// MATD3 / TD3's clipped double Q (Fujimoto et al. 2018; Ackermann et al. 2019): a second
-    /// critic per chaser, and the bootstrap takes the smaller of the two target critics. The
-    /// actor follows the first. Off in both presets (the paper's MADDPG has one critic); needs
-    /// `engine = fast`.
-    pub twin_critics: bool,
-    /// TD3's target policy smoothing: Gaussian noise of this sigma, clipped to
-    /// +-`target_noise_clip`, on the target actors' actions in the bootstrap; TD3: 0.2. 0 is
-    /// MADDPG's (off); needs `engine = fast`.
-    pub target_noise: f64,
-    /// The clip of `target_noise`; TD3: 0.5.
-    pub target_noise_clip: f64,
-    /// TD3's delayed policy updates: the actors and all targets step once every this many
-    /// critic steps; TD3: 2. 1 is MADDPG's; needs `engine = fast`.
-    pub policy_delay: usize,
     /// Learning from demonstrations (Vecerik et al. 2017, Nair et al. 2018): the first this many
     /// episodes are driven by the scripted `encircle` team (`src/scripted.rs`) plus the same
     /// exploration noise, and stored like any other; the actors act from the next one on. 0
-    /// (both presets) is the paper's: no demonstrations.
+    /// (the default) is the paper's: no demonstrations. A scripted teacher: not in the paper.
     pub demo_episodes: usize,
     /// Which scripted team drives the demonstrations and labels `dagger`'s steps: `encircle`
     /// (the default, the paper's encircling strategy), `nearest` (the nearest chaser lands on
-    /// the target, the others stand clear; README "Who lands": it contains as often, and is a
+    /// the target, the others stand clear; the tuning log "Who lands": it contains as often, and is a
     /// smoother map to clone), `close` (the nearest lands, the others hold a ring around the
-    /// target: `encircle` without the ring's forming; README "DAgger"), `gather` (`nearest`
+    /// target: `encircle` without the ring's forming; the tuning log "DAgger"), `gather` (`nearest`
     /// until the catcher is within 0.3, then the others come in to 0.27: a team catch),
     /// `flank` (`gather`, but a holder beyond the target from the catcher comes in at once) or
     /// `wait` (`gather`, but the catcher stands off at 0.3 until a holder is within 0.28: the
-    /// team's catch on every start; README "A catcher that waits").
+    /// team's catch on every start; the tuning log "A catcher that waits").
     pub demo_policy: DemoPolicy,
-    /// The exploration noise of the demonstration episodes, as a multiple of the schedule's
-    /// sigma: 1 (the default) adds the same noise as the actors get; 0 stores the script's
-    /// own actions. With `train.noise_corr` the noise a state reflects predicts the noise on
-    /// its action, so noisy demonstrations teach the clone part of the noise (README "Who lands").
-    pub demo_noise: f64,
     /// The weight of a behaviour-cloning term on the demonstrations, Q-filtered (DDPGfD's
     /// successor, Nair et al. 2018): the demonstrations are kept in the replay for the whole
     /// run, `demo_batch` of them join every update's batch (critics and actors learn from them
     /// like any row), and on those rows chaser i's actor loss adds
     /// `demo_bc * |mu_i(o_i) - a_i|^2` (the mean over the rows) wherever the critic values the
-    /// demonstrated action above the actor's, `Q_i(o, a) > Q_i(o, a_-i, mu_i(o_i))`. 0 (both
-    /// presets) is the paper's: no imitation. Needs `demo_episodes` and `engine = fast`.
+    /// demonstrated action above the actor's, `Q_i(o, a) > Q_i(o, a_-i, mu_i(o_i))`. 0 (the
+    /// default) is the paper's: no imitation. Needs `demo_episodes` and `engine = fast`.
     pub demo_bc: f64,
     /// Nair et al.'s Q-filter on `demo_bc`: imitate a demonstrated action only where the
     /// critic values it above the actor's (true, the default). False imitates every
-    /// demonstration row, as DDPGfD's supervised term does (a diagnostic, README "Who lands").
+    /// demonstration row, as DDPGfD's supervised term does (a diagnostic, the tuning log "Who lands").
     pub demo_q_filter: bool,
     /// Demonstration rows added to each update's batch when `demo_bc > 0`; Nair et al.: 128
     /// beside 1,024 (an eighth).
     pub demo_batch: usize,
-    /// A curriculum on section 3.1's penalties (Bengio et al. 2009): what the critics learn
-    /// from carries r2, r3 and r4 scaled by `min(1, episode / penalty_ramp)`, so that the
-    /// chasers learn to approach before they learn to fear; the reported returns and the
-    /// emotion counts are the task's own. 0 (both presets) is the paper's: full penalties.
-    pub penalty_ramp: usize,
-    /// A curriculum on eq. 15's distance clause (Bengio et al. 2009), under `contain` only: in
-    /// training episode m the target counts as inside chaser i's disc when
-    /// `|D_i - D_t| <= R_i - R_t + 2 R_t max(0, 1 - m / success_ramp)`, so that the first
-    /// episodes accept `touch`'s distance (R_i + R_t) and the tolerance shrinks linearly to the
-    /// paper's; the overlap clauses hold throughout. The episodes of the ramp end, and are
-    /// reported, by the relaxed test; greedy evaluation always uses eq. 15 itself. 0 (both
-    /// presets) is the paper's: eq. 15 from the first episode.
-    pub success_ramp: usize,
-    /// Potential-based shaping of what the critics learn from (Ng, Harada and Russell 1999),
-    /// with the potential `Phi = -k d_i`: chaser i's reward gains `k (d_i - gamma d_i')` per
-    /// step (`k d_i` on the step that ends the episode by a search, whose potential is 0),
-    /// which leaves the optimal policies as they are and pays every step for the distance
-    /// closed, the aim included. Not in the logged or evaluated returns. 0 (both presets) is
-    /// the paper's: no shaping (README "Who lands").
-    pub approach_shaping: f64,
     /// DAgger's relabelling (Ross, Gordon and Bagnell 2011) as a cloning term on the actors'
     /// own states: every stored transition also holds the `demo_policy` script's noiseless
     /// action for the state it starts from (the script sees the world; the label is its
@@ -263,8 +218,8 @@ pub struct TrainConfig {
     /// `dagger * |mu_i(o_i) - label_i|^2` (the mean over the rows), Q-filtered as `demo_bc` is
     /// when `demo_q_filter` holds: only where `Q_i(o, a_-i, label_i) > Q_i(o, a_-i, mu_i(o_i))`.
     /// Where `demo_bc` clones the script on the script's states, this clones it on the states
-    /// the actors reach, the remedy for compounding errors (README "Who lands"). Needs
-    /// `engine = fast`; 0 (both presets) is the paper's: no imitation.
+    /// the actors reach, the remedy for compounding errors (tuning log "Who lands"). Needs
+    /// `engine = fast`; 0 (the default) is the paper's: no imitation.
     pub dagger: f64,
     /// The curiosity module of `maddpg-icm`.
     pub icm: IcmConfig,
@@ -291,22 +246,13 @@ impl Default for TrainConfig {
             noise_end: 0.05,
             noise_decay: 0.6,
             noise_corr: 0.0,
-            n_step: 1,
             checkpoint_every: 1_000,
             engine: Engine::Fast,
-            twin_critics: false,
-            target_noise: 0.0,
-            target_noise_clip: 0.5,
-            policy_delay: 1,
             demo_episodes: 0,
             demo_policy: DemoPolicy::Encircle,
-            demo_noise: 1.0,
             demo_bc: 0.0,
             demo_q_filter: true,
             demo_batch: 32,
-            penalty_ramp: 0,
-            success_ramp: 0,
-            approach_shaping: 0.0,
             dagger: 0.0,
             icm: IcmConfig::default(),
         }
@@ -326,7 +272,7 @@ pub enum Engine {
 
 /// The presets, by name: `paper` (Table 2), `browser` (small enough to learn in a tab, what the
 /// page trains) and `touch` (the `browser` preset until the task issue, on the target from
-/// before the calibration: what the README's earlier measurements ran).
+/// before the calibration: what the tuning log's earlier measurements ran).
 pub const PRESETS: [&str; 3] = ["paper", "browser", "touch"];
 
 /// Which equations move the bodies (SPEC 1.1).
@@ -557,7 +503,7 @@ pub struct TaskConfig {
     /// nearest the target (the first of equals) while the target is seen, else 0. SPEC 1.4:
     /// false. It adds no information (the offsets hold it) but the feature that decides who
     /// lands under every scripted team, which a small ReLU net does not compute from the offsets
-    /// (README "DAgger": a clone of `nearest` contains 43 % of random starts without it, 67 %
+    /// (tuning log "DAgger": a clone of `nearest` contains 43 % of random starts without it, 67 %
     /// with it).
     pub obs_catcher: bool,
     /// What a chaser's second action means in `paper` dynamics; eq. 4: `accel`.
@@ -573,13 +519,8 @@ pub enum DemoPolicy {
     Encircle,
     /// Only the landing: the nearest goes in, the others stand clear.
     Nearest,
-    /// The encircling strategy's closing alone: the nearest goes in, the others take the
-    /// tighter ring around the target.
-    Close,
     /// `nearest` until the catcher is within 0.3, then the others come in to 0.27.
     Gather,
-    /// `gather`, with a holder on the far side of the target coming in at once.
-    Flank,
     /// `gather`, with the catcher standing off at 0.3 until a holder is within 0.28.
     Wait,
 }
@@ -667,11 +608,6 @@ pub struct RewardConfig {
     pub bound_scale: f64,
     /// Eq. 5's distance coefficient: R_i includes -c * d_i; c = 0.1.
     pub distance_coef: f64,
-    /// The distance term counts only the distance beyond this: -c * max(d_i - floor, 0).
-    /// 0 is eq. 5. Above 0 (a deviation, off in both presets) a chaser gains nothing by
-    /// closing in nearer than the floor, so teammates may hold a ring around the target while
-    /// one lands in eq. 15's window, which only r1 pays for.
-    pub distance_floor: f64,
     /// Team or individual reward for the critics; SPEC 2: team.
     pub mode: RewardMode,
 }
@@ -686,7 +622,6 @@ impl Default for RewardConfig {
             bound_start: 0.9,
             bound_scale: 10.0,
             distance_coef: 0.1,
-            distance_floor: 0.0,
             mode: RewardMode::Team,
         }
     }
@@ -747,12 +682,12 @@ impl Default for EmotionConfig {
 /// ```
 /// use maddpg_e::config::{Config, ConfigPatch};
 /// let mut p = ConfigPatch::default();
-/// // In this order each change alone would be refused (a ramp longer than the run).
-/// p.set("train.penalty_ramp=200").unwrap();
+/// // In this order each change alone would be refused (more demonstrations than episodes).
+/// p.set("train.demo_episodes=200").unwrap();
 /// p.set("train.episodes=300").unwrap();
 /// let base = Config::default().set("train.episodes=100").unwrap();
 /// let c = base.apply(&p).unwrap();
-/// assert_eq!((c.train.episodes, c.train.penalty_ramp), (300, 200));
+/// assert_eq!((c.train.episodes, c.train.demo_episodes), (300, 200));
 /// ```
 #[derive(Clone, Debug, Default)]
 pub struct ConfigPatch(serde_json::Value);
@@ -761,8 +696,7 @@ impl ConfigPatch {
     /// Adds the fields named in `text` (JSON); refused if it is not JSON, with serde's words.
     pub fn json(&mut self, text: &str) -> Result<()> {
         let patch: serde_json::Value = from_json_with_path(text, Error::Config)?;
-        self.add(patch);
-        Ok(())
+        self.add(patch)
     }
 
     /// Adds one `key.path=value` assignment (see [`Config::set`]).
@@ -783,11 +717,11 @@ impl ConfigPatch {
             patch =
                 serde_json::Value::Object(serde_json::Map::from_iter([(key.to_string(), patch)]));
         }
-        self.add(patch);
-        Ok(())
+        self.add(patch)
     }
 
-    fn add(&mut self, mut patch: serde_json::Value) {
+    fn add(&mut self, mut patch: serde_json::Value) -> Result<()> {
+        retire(&mut patch)?;
         // A field's former name merges as the field (see `IcmConfig::fast`).
         if let Some(icm) = patch
             .pointer_mut("/train/icm")
@@ -802,7 +736,45 @@ impl ConfigPatch {
         } else {
             merge(&mut self.0, patch);
         }
+        Ok(())
     }
+}
+
+/// Options that only tuning probes used (docs/TUNING.md), removed with their code, and the value
+/// every other run had, under which they changed nothing. A config that still names one (an
+/// earlier `config.json`, checkpoint or model) reads as before where it holds that value.
+const RETIRED: [(&str, f64); 10] = [
+    ("train.n_step", 1.0),
+    ("train.twin_critics", 0.0),
+    ("train.target_noise", 0.0),
+    ("train.target_noise_clip", 0.5),
+    ("train.policy_delay", 1.0),
+    ("train.demo_noise", 1.0),
+    ("train.penalty_ramp", 0.0),
+    ("train.success_ramp", 0.0),
+    ("train.approach_shaping", 0.0),
+    ("reward.distance_floor", 0.0),
+];
+
+/// Takes the retired options out of `patch`; any other value than their neutral one is refused
+/// in words.
+fn retire(patch: &mut serde_json::Value) -> Result<()> {
+    for (path, neutral) in RETIRED {
+        let (section, field) = path.split_once('.').expect("a two-part path");
+        let Some(obj) = patch.get_mut(section).and_then(|v| v.as_object_mut()) else {
+            continue;
+        };
+        if let Some(v) = obj.remove(field) {
+            let value = v.as_f64().or(v.as_bool().map(|b| b as u8 as f64));
+            if value != Some(neutral) {
+                return Err(Error::Config(format!(
+                    "{path} = {v} is no longer an option (a tuning probe's, removed: docs/TUNING.md); \
+                     only its neutral value {neutral} is accepted"
+                )));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// Deep-merges `patch` into `base`: objects field by field, anything else replaced.
@@ -920,11 +892,11 @@ impl Config {
 
     /// A preset by name (see [`PRESETS`]).
     ///
-    /// `browser` is the configuration the task issue kept (README Measurements, "The catcher flag",
+    /// `browser` is the configuration the task issue kept (the tuning log (docs/TUNING.md), "The catcher flag",
     /// "Half the noise after the demonstrations" and "A catcher that waits": each chosen on seeds
     /// 1-10, reported once on seeds 11-20). It differs from `paper` (Table 2, SPEC's observations)
     /// where a browser tab needs it ([`tab_sized`], and an actor lr of 1e-3 against Table 2's
-    /// 1e-2), and where the calibrated task's learners needed it, each a deviation in the README's
+    /// 1e-2), and where the calibrated task's learners needed it, each a deviation in docs/DESIGN.md's
     /// design notes: eq. 15 (`contain`) from the first episode, the chaser's own frame, the
     /// target's bearing, a speed action, correlated exploration noise (rho 0.7) from sigma 0.15
     /// rather than 0.3, 500 episodes of the `wait` script (the catcher stands off until a holder is
@@ -952,15 +924,13 @@ impl Config {
                 tab_sized(&mut c);
                 let t = &mut c.train;
                 t.actor_lr = 1e-3;
-                // README "The target's bearing and a speed action": noise that lasts about
+                // the tuning log "The target's bearing and a speed action": noise that lasts about
                 // 1 / (1 - rho) = 3 steps, so that a push (braking, a turn) has an effect.
                 t.noise_corr = 0.7;
-                // README "Half the noise after the demonstrations": sigma from 0.15, so that
+                // the tuning log "Half the noise after the demonstrations": sigma from 0.15, so that
                 // the page's rolling success holds past the handover to the actors.
                 t.noise_start = 0.15;
-                // README "Eq. 15 from the first episode": no ramp (the paper's eq. 15 throughout).
-                t.success_ramp = 0;
-                // README "Demonstrations imitated", "DAgger with the nearest script's labels" and
+                // the tuning log "Demonstrations imitated", "DAgger with the nearest script's labels" and
                 // "A catcher that waits": the `wait` script's, so that the catch is the team's.
                 t.demo_episodes = 500;
                 t.demo_bc = 10.0;
@@ -973,14 +943,14 @@ impl Config {
                 k.obs_frame = ObsFrame::Body;
                 k.obs_target = ObsTarget::Bearing;
                 k.chaser_action = ChaserAction::Speed;
-                // README "The catcher flag": 1 on the chaser nearest the target.
+                // the tuning log "The catcher flag": 1 on the chaser nearest the target.
                 k.obs_catcher = true;
             }
             "touch" => {
                 tab_sized(&mut c);
                 // DDPG's learning rates (Lillicrap et al. 2016: actor 1e-4, critic 1e-3; with
                 // 1e-3 for both, one seed in three collapsed), MPE's collision test as the search
-                // criterion, and the target that runs whatever the chasers do (README "A task
+                // criterion, and the target that runs whatever the chasers do (tuning log "A task
                 // that needs the team").
                 c.train.actor_lr = 1e-4;
                 c.task.criterion = Criterion::Touch;
@@ -1027,7 +997,7 @@ impl Config {
     }
 
     /// This config with every change of `patch` made, validated once at the end: fields that
-    /// bound each other (`train.episodes` and `train.penalty_ramp`) may come in any order.
+    /// bound each other (`train.episodes` and `train.demo_episodes`) may come in any order.
     pub fn apply(&self, patch: &ConfigPatch) -> Result<Config> {
         let mut base = serde_json::to_value(self).expect("a config serialises");
         if !patch.0.is_null() {
@@ -1142,7 +1112,6 @@ impl Config {
         c.range("reward.bound_start", r.bound_start, 0.0, w.arena_half, true);
         c.range("reward.bound_scale", r.bound_scale, 0.0, 1000.0, false);
         c.range("reward.distance_coef", r.distance_coef, 0.0, 10.0, false);
-        c.range("reward.distance_floor", r.distance_floor, 0.0, 2.0, false);
 
         let e = &self.emotion;
         c.range("emotion.phi", e.phi, 0.0, 1.0, false);
@@ -1184,29 +1153,9 @@ impl Config {
         c.range("train.noise_end", t.noise_end, 0.0, 10.0, false);
         c.range("train.noise_decay", t.noise_decay, 0.0, 1.0, false);
         c.range("train.noise_corr", t.noise_corr, 0.0, 0.999, false);
-        c.count("train.n_step", t.n_step, 1, self.task.episode_len);
         c.count("train.checkpoint_every", t.checkpoint_every, 1, 10_000_000);
-        c.range("train.target_noise", t.target_noise, 0.0, 10.0, false);
-        c.range(
-            "train.target_noise_clip",
-            t.target_noise_clip,
-            0.0,
-            10.0,
-            false,
-        );
-        c.count("train.policy_delay", t.policy_delay, 1, 1000);
-        let td3 = t.twin_critics || t.target_noise > 0.0 || t.policy_delay > 1;
-        c.require(
-            !(td3 && t.engine == Engine::Candle),
-            format!(
-                "train.twin_critics = {}, train.target_noise = {} and train.policy_delay = {} \
-                 need train.engine = fast (the candle engine has MADDPG's single critic only)",
-                t.twin_critics, t.target_noise, t.policy_delay
-            ),
-        );
         c.count("train.demo_episodes", t.demo_episodes, 0, t.episodes);
         c.range("train.demo_bc", t.demo_bc, 0.0, 1e3, false);
-        c.range("train.demo_noise", t.demo_noise, 0.0, 10.0, false);
         if t.demo_bc > 0.0 {
             c.count("train.demo_batch", t.demo_batch, 1, t.batch_size);
             let demo_steps = t.demo_episodes.saturating_mul(self.task.episode_len);
@@ -1233,23 +1182,6 @@ impl Config {
             format!(
                 "train.dagger = {} imitates the script's labels: it needs train.engine = fast",
                 t.dagger
-            ),
-        );
-        c.count("train.penalty_ramp", t.penalty_ramp, 0, t.episodes);
-        c.count("train.success_ramp", t.success_ramp, 0, t.episodes);
-        c.range(
-            "train.approach_shaping",
-            t.approach_shaping,
-            0.0,
-            100.0,
-            false,
-        );
-        c.require(
-            t.success_ramp == 0 || self.task.criterion == Criterion::Contain,
-            format!(
-                "train.success_ramp = {} relaxes eq. 15's distance, which task.criterion = touch \
-                 does not test; set it to 0, or task.criterion = contain",
-                t.success_ramp
             ),
         );
         c.require(

@@ -18,7 +18,7 @@ pub mod web;
 // Each module also at the crate's root, where every path in the docs, tests and CLI names it.
 pub use env::{emotion, evaluate, obs, rollout, scenario, scripted, world};
 pub use learn::{
-    adam, checkpoint, fastmlp, icm, maddpg, metrics, nets, prey, replay, shaping, snapshot, trainer,
+    adam, checkpoint, fastmlp, icm, maddpg, metrics, nets, prey, replay, snapshot, trainer,
 };
 #[cfg(target_arch = "wasm32")]
 pub use web::wasm;

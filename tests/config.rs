@@ -43,8 +43,6 @@ fn out_of_range_names_field_and_range() {
     assert!(err(r#"{"task": {"episode_len": 0}}"#)
         .contains("task.episode_len = 0 is outside [1, 10000]"));
     assert!(err(r#"{"world": {"dt": 0}}"#).contains("world.dt = 0 is outside (0, 1]"));
-    assert!(err(r#"{"reward": {"distance_floor": -0.1}}"#)
-        .contains("reward.distance_floor = -0.1 is outside [0, 2]"));
     assert!(err(r#"{"train": {"demo_policy": "greedy"}}"#).contains("demo_policy"));
     let both = err(r#"{"emotion": {"rho_min": 3, "rho_max": 2}}"#);
     assert!(
@@ -88,4 +86,30 @@ fn the_speed_action_is_refused_without_eq4_speed() {
     let err = cfg.validate().unwrap_err().to_string();
     assert!(err.contains("task.chaser_action = speed"), "{err}");
     assert!(err.contains("world.dynamics = paper"), "{err}");
+}
+
+#[test]
+fn retired_probe_options_read_at_their_neutral_value_only() {
+    // An earlier config.json (every field written out) still reads: the removed options hold
+    // the value under which they changed nothing.
+    let old = r#"{"train": {"n_step": 1, "twin_critics": false, "target_noise": 0.0,
+        "target_noise_clip": 0.5, "policy_delay": 1, "demo_noise": 1.0, "penalty_ramp": 0,
+        "success_ramp": 0, "approach_shaping": 0.0}, "reward": {"distance_floor": 0.0}}"#;
+    assert_eq!(Config::from_json(old).unwrap(), Config::default());
+    let e = err(r#"{"train": {"success_ramp": 2500}}"#);
+    assert!(
+        e.contains("train.success_ramp = 2500 is no longer an option")
+            && e.contains("only its neutral value 0 is accepted"),
+        "{e}"
+    );
+    let e = Config::default()
+        .set("train.twin_critics=true")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("train.twin_critics = true is no longer an option"),
+        "{e}"
+    );
+    // A field that never existed is still an unknown field.
+    assert!(err(r#"{"train": {"n_stepz": 1}}"#).contains("train.n_stepz: unknown field"));
 }

@@ -179,8 +179,8 @@ fn on_rows(m: &Maddpg, b: &Batch, f: impl Fn(&[f32]) -> f32) -> f32 {
 /// 200 update rounds on `b` for both learners.
 fn train_both(plain: &mut Maddpg, bc: &mut Maddpg, b: &Batch) {
     for _ in 0..200 {
-        plain.update_fast(b, &mut Rng::new(1)).unwrap();
-        bc.update_fast(b, &mut Rng::new(1)).unwrap();
+        plain.update_fast(b).unwrap();
+        bc.update_fast(b).unwrap();
     }
 }
 
@@ -189,8 +189,8 @@ fn train_both(plain: &mut Maddpg, bc: &mut Maddpg, b: &Batch) {
 fn updates_as_plain(b: &Batch, mut other: Maddpg) {
     let mut plain = learner(0.0);
     for _ in 0..5 {
-        let lp = plain.update_fast(b, &mut Rng::new(1)).unwrap();
-        let lo = other.update_fast(b, &mut Rng::new(1)).unwrap();
+        let lp = plain.update_fast(b).unwrap();
+        let lo = other.update_fast(b).unwrap();
         assert_eq!(lp.actor, lo.actor);
     }
     assert_eq!(params(&plain), params(&other));

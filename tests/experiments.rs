@@ -305,13 +305,14 @@ fn compare_summarises_what_the_runs_give_resumes_without_repeating_and_gathers_f
         "summary.md",
         "runs.csv",
         "reward.svg",
-        "reward.png",
-        "score.png",
+        "score.svg",
         "bars.svg",
-        "emotion.png",
+        "emotion.svg",
     ] {
         assert!(dir.join(f).exists(), "{f} missing");
     }
+    // One format: the figures are SVG only (results/ commits them).
+    assert!(!dir.join("score.png").exists());
     let summary = String::from_utf8(read(dir.join("summary.csv"))).unwrap();
     let table = summary_table(&summary);
     assert_eq!(table.len(), 2);
@@ -515,7 +516,7 @@ fn eval_plays_a_scripted_team_and_refuses_bad_policies_in_one_line() {
     for (args, want) in [
         (
             vec!["eval", "--policy", "swarm"],
-            "--policy = swarm is not one of still, greedy, encircle, nearest, close",
+            "--policy = swarm is not one of still, greedy, encircle, nearest, gather",
         ),
         (vec!["eval", "--experiment", "fixed1"], "--model"),
     ] {
@@ -627,7 +628,7 @@ fn eval_draws_the_first_episodes_paths() {
     };
     assert!(svg.contains(want), "{want} not in the figure");
     assert!(svg.contains("encircle team, fixed1") && svg.contains("chaser 3"));
-    assert!(read(base.with_extension("png")).starts_with(b"\x89PNG"));
+    assert!(svg.starts_with("<svg") && !base.with_extension("png").exists());
     // The steps as a table: a row per frame, the distances those of the positions beside them.
     let csv = std::fs::read_to_string(base.with_extension("csv")).unwrap();
     let mut lines = csv.lines();

@@ -110,13 +110,9 @@ fn update_rounds_equal_candles() {
     };
     let mut slow = Maddpg::new(&cfg, maddpg_e::world::Team::default(), &mut Rng::new(9)).unwrap();
     let mut fast = Maddpg::new(&cfg, maddpg_e::world::Team::default(), &mut Rng::new(9)).unwrap();
-    let mut rng = Rng::new(0); // draws nothing: no target smoothing
     for round in 0..5 {
         let b = batch(97, 20 + round);
-        let (l1, l2) = (
-            slow.update(&b).unwrap(),
-            fast.update_fast(&b, &mut rng).unwrap(),
-        );
+        let (l1, l2) = (slow.update(&b).unwrap(), fast.update_fast(&b).unwrap());
         close(l2.critic, l1.critic, 1e-5, "critic loss");
         close(l2.actor, l1.actor, 1e-5, "actor loss");
         close(l2.q_mean, l1.q_mean, 1e-5, "q mean");
@@ -187,8 +183,7 @@ fn actions_equal_candles_and_follow_updates_and_loaded_weights() {
     };
     same(&fast, &slow);
     // After an update the fast engine acts on the new weights, not on what it read before.
-    let mut rng = Rng::new(0);
-    fast.update_fast(&b, &mut rng).unwrap();
+    fast.update_fast(&b).unwrap();
     slow.update(&b).unwrap();
     same(&fast, &slow);
     // A trainer that has acted, then loads another model's weights, acts as that model does.

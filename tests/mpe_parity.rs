@@ -1,6 +1,8 @@
 //! The `mpe` dynamics against MPE2 itself. The fixtures are written by
-//! `tests/python/mpe2_oracle.py` from the real MPE2 (`make test` regenerates them first), and
-//! compiled in with `include_str!` so that the same check runs natively and under wasm.
+//! `tests/python/mpe2_oracle.py` from the real MPE2. The committed copy is compiled in with
+//! `include_str!`, so that the same check runs natively and under wasm; `make test` writes a
+//! fresh one under `target/` first and names it in `MPE2_CASES`, so that natively the installed
+//! MPE2 is the oracle without touching a tracked file.
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
@@ -46,7 +48,11 @@ fn close(case: &str, t: usize, what: &str, ours: [f64; 2], theirs: [f64; 2]) {
 
 #[test]
 fn mpe_dynamics_match_mpe2_at_every_step() {
-    let doc: Doc = serde_json::from_str(FIXTURES).unwrap();
+    let fresh = std::env::var("MPE2_CASES")
+        .ok()
+        .filter(|_| cfg!(not(target_arch = "wasm32")))
+        .map(|p| std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("MPE2_CASES={p}: {e}")));
+    let doc: Doc = serde_json::from_str(fresh.as_deref().unwrap_or(FIXTURES)).unwrap();
     assert!(
         doc.cases.len() >= 6,
         "fixtures hold {} cases",
@@ -91,7 +97,11 @@ fn mpe_dynamics_match_mpe2_at_every_step() {
 /// The crowded start really exercises the contacts: without them the first step would differ.
 #[test]
 fn crowded_fixture_is_shaped_by_contact_forces() {
-    let doc: Doc = serde_json::from_str(FIXTURES).unwrap();
+    let fresh = std::env::var("MPE2_CASES")
+        .ok()
+        .filter(|_| cfg!(not(target_arch = "wasm32")))
+        .map(|p| std::fs::read_to_string(&p).unwrap_or_else(|e| panic!("MPE2_CASES={p}: {e}")));
+    let doc: Doc = serde_json::from_str(fresh.as_deref().unwrap_or(FIXTURES)).unwrap();
     let case = doc.cases.iter().find(|c| c.name == "crowded").unwrap();
     let a = case.input.actions[0];
     // Free motion from rest: v1 = accel * a * dt (p moves only from the next step on).

@@ -236,24 +236,6 @@ fn eq5_distance_term_and_extrinsic_sum() {
 }
 
 #[test]
-fn distance_floor_counts_only_the_distance_beyond_it() {
-    let mut sc = scene(
-        [v(0.3, 0.4), v(0.0, 0.1), v(0.0, -0.5)],
-        v(0.0, 0.0),
-        far_obstacles(),
-        Criterion::Contain,
-    );
-    sc.cfg.reward.distance_floor = 0.2;
-    let out = still(&mut sc);
-    // d_0 = 0.5: -0.1 (0.5 - 0.2) = -0.03; d_1 = 0.1 is inside the floor: 0.
-    assert!((out.rewards[0].distance + 0.03).abs() < EPS);
-    assert_eq!(out.rewards[1].distance, 0.0);
-    // d_2 = 0.5 as well, and the floor leaves the distances themselves alone.
-    assert!((out.rewards[2].distance + 0.03).abs() < EPS);
-    assert!((out.distance[1] - 0.1).abs() < EPS);
-}
-
-#[test]
 fn eq15_contain_needs_the_target_inside_and_no_overlap() {
     let target = v(0.5, 0.0);
     // 0.02 from the target: inside, since 0.02 <= 0.075 - 0.05 = 0.025.

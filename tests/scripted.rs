@@ -97,30 +97,6 @@ fn encircle_closes_in_with_one_catcher_once_the_ring_is_formed() {
 }
 
 #[test]
-fn close_goes_in_at_once_where_encircle_would_still_form_its_ring() {
-    // The state of the first encircle test (a running target, chasers far off their stations):
-    // encircle sends all three to the ring; close sends the nearest in (chaser 0, tied with
-    // chaser 1 at 0.63: the first) and the two others to the tighter ring, 0.25 out, on the
-    // sides encircle assigns them.
-    let v = DVec2::new;
-    let sc = west_of_a_running_target();
-    let (ring, none) = Policy::Encircle.goals(&sc);
-    assert_eq!(none, None);
-    let (goals, catcher) = Policy::Close.goals(&sc);
-    assert_eq!(catcher, Some(0));
-    assert_eq!(goals[0], v(0.0, 0.0));
-    for i in 1..3 {
-        assert!((goals[i].length() - 0.25).abs() < 1e-12, "{}", goals[i]);
-        assert!(
-            (goals[i].normalize() - ring[i].normalize()).length() < 1e-12,
-            "chaser {i} holds the side encircle gives it: {} against {}",
-            goals[i],
-            ring[i]
-        );
-    }
-}
-
-#[test]
 fn encircle_goes_in_on_a_standing_target_though_off_station() {
     // The evading target stops only when it sees no way out: the nearest chaser then goes in
     // at once, the others take the holding ring.
@@ -209,26 +185,6 @@ fn gather_holds_like_nearest_until_the_catcher_is_near_then_comes_in_to_0_27() {
     sc.world.movers[2].pos = v(0.5, -0.25);
     let (goals, catcher) = Policy::Gather.goals(&sc);
     assert_eq!((catcher, goals[2]), (Some(1), v(0.5, -0.25)));
-}
-
-#[test]
-fn flank_sends_the_holder_beyond_the_target_in_at_once() {
-    let v = DVec2::new;
-    // The catcher (1) 0.5 west of a running target: chaser 0, west too, waits as under
-    // gather; chaser 2, south-east (bearing 135 degrees from the catcher's), comes in to 0.27.
-    let mut sc = at(
-        [v(-0.6, 0.0), v(0.0, 0.0), v(1.0, -0.5)],
-        v(0.5, 0.0),
-        [0.0; 4],
-    );
-    sc.world.movers[3].speed = 1.0;
-    let (goals, catcher) = Policy::Flank.goals(&sc);
-    assert_eq!(catcher, Some(1));
-    assert_eq!(goals[0], v(-0.6, 0.0));
-    let s = 0.27 / 2f64.sqrt();
-    assert!(goals[2].distance(v(0.5 + s, -s)) < 1e-12, "{:?}", goals[2]);
-    // Under gather it waits.
-    assert_eq!(Policy::Gather.goals(&sc).0[2], v(1.0, -0.5));
 }
 
 #[test]
@@ -364,7 +320,7 @@ fn unknown_policies_are_refused_by_name() {
     let err = Policy::parse("swarm").unwrap_err().to_string();
     assert!(
         err.contains(
-            "--policy = swarm is not one of still, greedy, encircle, nearest, close, gather, flank, wait"
+            "--policy = swarm is not one of still, greedy, encircle, nearest, gather, wait"
         ),
         "{err}"
     );

@@ -8,4 +8,5 @@ pub mod obs;
 pub mod rollout;
 pub mod scenario;
 pub mod scripted;
+pub mod target;
 pub mod world;

@@ -94,13 +94,6 @@ impl RewardParts {
             bound: s * self.bound,
         }
     }
-
-    /// [`RewardParts::extrinsic`] and [`RewardParts::env`] with the penalties r2 + r3 + r4
-    /// scaled by `s` (`train.penalty_ramp`'s curriculum).
-    pub fn with_penalties_scaled(&self, s: f64) -> (f64, f64) {
-        let pen = s * (self.obstacle + self.crowd + self.bound);
-        (self.distance + self.search + pen, self.search + pen)
-    }
 }
 
 /// Term by term.
@@ -220,16 +213,13 @@ pub struct Scenario {
     pub t: usize,
     pub tally: EpisodeTally,
     /// The `random` target's wandering heading.
-    walk_heading: f64,
-    /// The evading target's candidate directions, computed once.
-    headings: [DVec2; EVADE_HEADINGS],
-    /// Extra distance eq. 15's `|D_i - D_t| <= R_i - R_t` allows, set by the trainer for
-    /// `train.success_ramp`; 0 (eq. 15 itself) unless a trainer sets it.
-    pub contain_slack: f64,
+    pub(crate) walk_heading: f64,
+    /// The evading target's candidate directions, computed once (`src/env/target.rs`).
+    pub(crate) headings: [DVec2; EVADE_HEADINGS],
 }
 
 /// How many directions the evading target considers.
-const EVADE_HEADINGS: usize = 16;
+pub(crate) const EVADE_HEADINGS: usize = 16;
 
 impl Scenario {
     /// A scenario for `cfg` (assumed validated), at the origin until [`Scenario::reset`].
@@ -243,7 +233,6 @@ impl Scenario {
             headings: std::array::from_fn(|k| {
                 DVec2::from_angle(std::f64::consts::TAU * k as f64 / EVADE_HEADINGS as f64)
             }),
-            contain_slack: 0.0,
         }
     }
 
@@ -372,8 +361,8 @@ impl Scenario {
             let pi = w.movers[i].pos;
             let d = pi.distance(pt);
             let part = &mut out.rewards[i];
-            // eq. 5's -c d_i, counted beyond `reward.distance_floor` (0: eq. 5 itself).
-            part.distance = -r.distance_coef * (d - r.distance_floor).max(0.0);
+            // eq. 5's -c d_i
+            part.distance = -r.distance_coef * d;
 
             let hit_obstacle = w.contacts.obstacle[i];
             if hit_obstacle {
@@ -399,7 +388,7 @@ impl Scenario {
             out.searched[i] = match self.cfg.task.criterion {
                 // eq. 15: no overlap with chasers or obstacles, and |D_i - D_t| <= R_i - R_t.
                 Criterion::Contain => {
-                    let inside = d <= rc - rt + self.contain_slack;
+                    let inside = d <= rc - rt;
                     out.blocked[i] = inside && (hit_obstacle || crowded);
                     inside && !out.blocked[i]
                 }
@@ -412,157 +401,6 @@ impl Scenario {
         out.terminated = out.searched.iter().any(|&s| s);
         out.truncated = !out.terminated && self.t >= self.cfg.task.episode_len;
         out
-    }
-
-    /// The scripted target's action for this step.
-    fn target_policy(&mut self, rng: &mut Rng) -> [f64; 2] {
-        let task = self.cfg.task;
-        let me = *self.world.target();
-        match task.target {
-            TargetBehaviour::Static | TargetBehaviour::External | TargetBehaviour::Learned => {
-                match self.world.cfg.dynamics {
-                    Dynamics::Paper => [0.0, -1.0], // brake to a standstill
-                    Dynamics::Mpe => [0.0, 0.0],    // damping stops it
-                }
-            }
-            TargetBehaviour::Evade => {
-                let mut flee = DVec2::ZERO;
-                let mut nearest2 = f64::INFINITY;
-                for c in self.world.chasers() {
-                    let d = me.pos - c.pos;
-                    let len2 = d.length_squared().max(1e-6);
-                    flee += d / len2; // sum of (p_t - p_i) / |p_t - p_i|^2
-                    nearest2 = nearest2.min(len2);
-                }
-                let nearest = nearest2.sqrt();
-                let mut dir = flee.normalize_or_zero() + self.repulsion(me.pos);
-                dir += DVec2::new(rng.normal(), rng.normal()) * task.evade.noise;
-                let (dir, free) = self.avoid_traps(me.pos, dir);
-                let frac = if !free {
-                    0.0 // hemmed in: no way out that clears the chasers, so it stands
-                } else if nearest < task.evade.panic_range {
-                    1.0
-                } else {
-                    task.evade.cruise
-                };
-                // Slow down to turn back: at full speed its turning circle (radius 1.3 / 6 =
-                // 0.22) would carry it into the chaser it is turning away from.
-                let err = wrap_angle(dir.y.atan2(dir.x) - me.heading);
-                let turn = 1.0 + task.evade.turn_brake * err.cos().min(0.0);
-                self.steer(dir, frac * turn)
-            }
-            TargetBehaviour::Random => {
-                self.walk_heading =
-                    wrap_angle(self.walk_heading + rng.normal() * task.walk_turn_noise);
-                let dir = DVec2::from_angle(self.walk_heading) + self.repulsion(me.pos);
-                self.walk_heading = dir.y.atan2(dir.x);
-                self.steer(dir, task.evade.cruise)
-            }
-        }
-    }
-
-    /// Where to run: of 16 headings, the one whose point `lookahead` ahead is farthest from the
-    /// nearest chaser and clear of walls and obstacles, with the wanted direction `dir` (SPEC
-    /// 1.3's flee-plus-repulsion sum) as a tie-breaker. The sum alone can balance in a corner
-    /// pocket, where a lone chaser then catches the target; SPEC 1.3 wants the team, not one
-    /// chaser, to corner it.
-    ///
-    /// With `task.evade.clearance` > 0 a heading is a way out only if its look-ahead segment
-    /// stays that far from every chaser and clear of walls and obstacles; the second value says
-    /// whether any heading is one. A lone chaser always leaves one (straight away from it, or
-    /// along a wall); a team around the target, or chasers and a wall, can leave none. That is
-    /// what makes the task need the team: the target, faster than any chaser, stops only when
-    /// hemmed in.
-    fn avoid_traps(&self, p: DVec2, dir: DVec2) -> (DVec2, bool) {
-        let w = &self.world;
-        let look = self.cfg.task.evade.lookahead;
-        let r = w.cfg.target.radius;
-        let want = dir.normalize_or_zero();
-        if look <= 0.0 {
-            return (dir, true);
-        }
-        let clear = self.cfg.task.evade.clearance;
-        let reach = w.cfg.obstacle_radius + r;
-        let lim = w.cfg.arena_half - r;
-        // |p + L u - c|^2 = |p - c|^2 + 2 L u.(p - c) + L^2: each body's offset is computed
-        // once and each heading costs a dot product per body. Bodies are the outer loop and the
-        // 16 headings the inner one, so that the inner loop has a fixed length whatever the
-        // world's counts (min and max do not depend on the order: the result is the same).
-        const H: usize = EVADE_HEADINGS;
-        let u = &self.headings;
-        let sq = |d: DVec2, u: DVec2| d.length_squared() + 2.0 * look * u.dot(d) + look * look;
-        // Overlap with a wall or an obstacle, at a steep cost per unit.
-        let mut blocked: [f64; H] = std::array::from_fn(|k| {
-            let q = p + u[k] * look;
-            (q.x.abs() - lim).max(q.y.abs() - lim).max(0.0)
-        });
-        for o in &w.obstacles {
-            let d = p - *o;
-            for k in 0..H {
-                let d2 = sq(d, u[k]);
-                if d2 < reach * reach {
-                    blocked[k] = blocked[k].max(reach - d2.max(0.0).sqrt());
-                }
-            }
-        }
-        // Room from the nearest chaser; and whether the heading passes every chaser at `clear`
-        // or more: one that leads away from chaser c (u.d >= 0, d = p - c) never nears it.
-        let mut room2 = [f64::INFINITY; H];
-        let mut passes = [true; H];
-        for c in w.chasers() {
-            let d = p - c.pos;
-            for k in 0..H {
-                room2[k] = room2[k].min(sq(d, u[k]));
-                let along = (-u[k].dot(d)).min(look);
-                passes[k] &= along <= 0.0 || (d + u[k] * along).length_squared() >= clear * clear;
-            }
-        }
-        let mut best = (f64::NEG_INFINITY, want);
-        let mut best_free = (f64::NEG_INFINITY, None);
-        for k in 0..H {
-            // A little agreement with the wanted direction breaks ties.
-            let score = room2[k].max(0.0).sqrt() + 0.3 * u[k].dot(want) - 20.0 * blocked[k];
-            if score > best.0 {
-                best = (score, u[k]);
-            }
-            if clear > 0.0 && blocked[k] == 0.0 && score > best_free.0 && passes[k] {
-                best_free = (score, Some(u[k]));
-            }
-        }
-        match (clear > 0.0, best_free.1) {
-            (false, _) => (best.1, true),
-            (true, Some(u)) => (u, true),
-            (true, None) => (best.1, false),
-        }
-    }
-
-    /// Push away from walls and obstacles closer than `repel_range`: `1/gap - 1/range` along
-    /// the outward normal, so it is zero at the range and grows as the gap closes.
-    fn repulsion(&self, p: DVec2) -> DVec2 {
-        let range = self.cfg.task.evade.repel_range;
-        let w = &self.world;
-        let r = w.cfg.target.radius;
-        let push = |gap: f64| 1.0 / gap.max(0.01) - 1.0 / range;
-        let mut f = DVec2::ZERO;
-        if range <= 0.0 {
-            return f;
-        }
-        for axis in 0..2 {
-            let x = p[axis];
-            let gap = w.cfg.arena_half - x.abs() - r;
-            if gap < range {
-                f[axis] -= x.signum() * push(gap);
-            }
-        }
-        for o in &w.obstacles {
-            let d = p - *o;
-            let len = d.length();
-            let gap = len - w.cfg.obstacle_radius - r;
-            if gap < range && len > 0.0 {
-                f += d * (1.0 / len) * push(gap); // as normalize_or_zero rounds
-            }
-        }
-        f
     }
 
     /// `task.chaser_action = speed`: eq. 4's acceleration action that brings chaser `i` as

@@ -5,7 +5,7 @@
 //! - `greedy`: every chaser heads straight for the target at full speed;
 //! - `nearest`: whichever chaser is nearest the target goes in (as `encircle`'s catcher does)
 //!   while the other two stand where they are and keep clear of it: no formation at all, only
-//!   chasers that stand in the target's way. A check of the calibration (README, "A task that
+//!   chasers that stand in the target's way. A check of the calibration (docs/TUNING.md, "A task that
 //!   needs the team"): it contains the target about as often as `encircle`;
 //! - `encircle`: the paper's "encircling strategy". The chasers take stations 120 degrees apart
 //!   on a ring around the target, one on the side it would escape to (away from the chasers'
@@ -15,18 +15,12 @@
 //!   it, while the other two brake onto a tighter ring and keep clear of the catcher, so that it
 //!   overlaps no teammate (eq. 15 forbids it). Walls bound the stations (a station beyond a wall
 //!   is pulled inside: the wall closes that side), and chasers steer around obstacles;
-//! - `close`: `encircle`'s closing from the first step, without the ring's forming: the nearest
-//!   chaser goes in, the other two brake onto the tighter ring around the target and keep clear
-//!   of it. A team whose two holders end near the catch (a team catch, two chasers within 0.3)
-//!   with one switch fewer than `encircle` for a network to clone (README "DAgger");
 //! - `gather`: `nearest` while the catcher is on its way; once it is within 0.3 of the target
 //!   (or the target stands), the other two come straight in to 0.27 of the target, so that the
-//!   catch is the team's (README "The holders come in late");
-//! - `flank`: `gather`, but a holder on the far side of the target from the catcher comes in
-//!   at once, into the target's way out;
+//!   catch is the team's (tuning log "The holders come in late");
 //! - `wait`: `gather`, but the catcher stands off at 0.3 from the target until a holder is
 //!   within 0.28 of it (or over the episode's last 5 steps), and only then lands: the catch is the team's even where
-//!   one chaser's rush would make it alone (README "A catcher that waits"). Its chasers that
+//!   one chaser's rush would make it alone (tuning log "A catcher that waits"). Its chasers that
 //!   stand turn on the spot to face the target.
 //!
 //! ```
@@ -37,7 +31,7 @@
 //! cfg.task.target = maddpg_e::config::TargetBehaviour::Static;
 //! cfg.task.criterion = maddpg_e::config::Criterion::Touch;
 //! // Against a target at rest, the greedy team touches it in every episode (containing it,
-//! // eq. 15, is another matter: see the README's table of the scripted teams).
+//! // eq. 15, is another matter: see docs/TUNING.md's calibration table).
 //! let ev = evaluate(&cfg, 2, 1, false, |sc, _| Ok(Policy::Greedy.actions(sc))).unwrap();
 //! assert_eq!(ev.successes, 2);
 //! ```
@@ -85,9 +79,7 @@ pub enum Policy {
     Greedy,
     Encircle,
     Nearest,
-    Close,
     Gather,
-    Flank,
     Wait,
 }
 
@@ -98,28 +90,24 @@ impl From<crate::config::DemoPolicy> for Policy {
         match d {
             D::Encircle => Policy::Encircle,
             D::Nearest => Policy::Nearest,
-            D::Close => Policy::Close,
             D::Gather => Policy::Gather,
-            D::Flank => Policy::Flank,
             D::Wait => Policy::Wait,
         }
     }
 }
 
 impl Policy {
-    /// Parses `still`, `greedy`, `encircle`, `nearest`, `close`, `gather`, `flank` or `wait`.
+    /// Parses `still`, `greedy`, `encircle`, `nearest`, `gather` or `wait`.
     pub fn parse(name: &str) -> Result<Policy> {
         match name {
             "still" => Ok(Policy::Still),
             "greedy" => Ok(Policy::Greedy),
             "encircle" => Ok(Policy::Encircle),
             "nearest" => Ok(Policy::Nearest),
-            "close" => Ok(Policy::Close),
             "gather" => Ok(Policy::Gather),
-            "flank" => Ok(Policy::Flank),
             "wait" => Ok(Policy::Wait),
             other => Err(Error::Input(format!(
-                "--policy = {other} is not one of still, greedy, encircle, nearest, close, gather, flank, wait"
+                "--policy = {other} is not one of still, greedy, encircle, nearest, gather, wait"
             ))),
         }
     }
@@ -130,10 +118,8 @@ impl Policy {
         match self {
             Policy::Still => (sc.world.chasers().iter().map(|m| m.pos).collect(), None),
             Policy::Greedy => (vec![sc.world.target().pos; n], None),
-            Policy::Encircle => encircle_goals(sc, false),
-            Policy::Close => encircle_goals(sc, true),
-            Policy::Gather => gather_goals(sc, false),
-            Policy::Flank => gather_goals(sc, true),
+            Policy::Encircle => encircle_goals(sc),
+            Policy::Gather => gather_goals(sc),
             Policy::Wait => wait_goals(sc),
             // The others' goal is where they stand: they brake and keep clear.
             Policy::Nearest => (
@@ -157,7 +143,7 @@ impl Policy {
                     return arrive(sc, i);
                 }
                 // `wait`'s chasers that stand turn to face the target, so that the turn they are
-                // taught does not jump when they set off (README "A catcher that waits").
+                // taught does not jump when they set off (tuning log "A catcher that waits").
                 let to = if self == Policy::Wait && goals[i] == p {
                     sc.world.target().pos - p
                 } else {
@@ -212,9 +198,8 @@ fn braking_frac(sc: &Scenario, d: f64) -> f64 {
     (brake / spec.max_speed).min(1.0)
 }
 
-/// Where each chaser heads under `encircle`, and the catcher once the ring is formed (from the
-/// first step when `closing`, the `close` script).
-fn encircle_goals(sc: &Scenario, closing: bool) -> (Vec<DVec2>, Option<usize>) {
+/// Where each chaser heads under `encircle`, and the catcher once the ring is formed.
+fn encircle_goals(sc: &Scenario) -> (Vec<DVec2>, Option<usize>) {
     let w = &sc.world;
     let t = w.target().pos;
     let n = w.target_index();
@@ -235,8 +220,7 @@ fn encircle_goals(sc: &Scenario, closing: bool) -> (Vec<DVec2>, Option<usize>) {
     let order = best_assignment(&c, &ring);
     // The ring is formed when every chaser is at its station, or all are near, or the target
     // stands (an evading target stops only when it sees no way out).
-    let formed = closing
-        || (0..n).all(|i| c[i].distance(ring[order[i]]) <= IN_PLACE)
+    let formed = (0..n).all(|i| c[i].distance(ring[order[i]]) <= IN_PLACE)
         || c.iter().all(|p| p.distance(t) <= RING + IN_PLACE)
         || w.target().speed < STANDING;
     if !formed {
@@ -258,16 +242,11 @@ fn encircle_goals(sc: &Scenario, closing: bool) -> (Vec<DVec2>, Option<usize>) {
 /// a holder that follows it drives it out of where the standing holders pen it) until the
 /// catcher is within `GATHER_AT` of the target or the target stands, and then each comes
 /// straight in from where it is to `GATHER` from the target, to be part of the catch.
-/// `flank` (`flanking`): a holder on the far side of the target from the catcher (its bearing
-/// from the target more than 90 degrees from the catcher's) comes in at once, into the way the
-/// catcher drives the target; only those on the catcher's side wait.
-fn gather_goals(sc: &Scenario, flanking: bool) -> (Vec<DVec2>, Option<usize>) {
+fn gather_goals(sc: &Scenario) -> (Vec<DVec2>, Option<usize>) {
     let w = &sc.world;
     let t = w.target().pos;
     let catcher = w.nearest_chaser();
     let near = w.movers[catcher].pos.distance(t) <= GATHER_AT || w.target().speed < STANDING;
-    let from_catcher = (w.movers[catcher].pos - t).normalize_or_zero();
-    let come_in = |off: DVec2| near || (flanking && off.dot(from_catcher) < 0.0);
     let goals = w
         .chasers()
         .iter()
@@ -276,7 +255,7 @@ fn gather_goals(sc: &Scenario, flanking: bool) -> (Vec<DVec2>, Option<usize>) {
             let off = m.pos - t;
             if i == catcher {
                 t
-            } else if come_in(off) && off.length() > GATHER {
+            } else if near && off.length() > GATHER {
                 t + off.normalize_or_zero() * GATHER
             } else {
                 m.pos
@@ -305,7 +284,7 @@ fn released(sc: &Scenario, catcher: usize) -> bool {
 /// stands where it is rather than backing off (on `fixed2` it starts at 0.25 from a target
 /// hemmed in against the wall, and backing off lets it out).
 fn wait_goals(sc: &Scenario) -> (Vec<DVec2>, Option<usize>) {
-    let (mut goals, catcher) = gather_goals(sc, false);
+    let (mut goals, catcher) = gather_goals(sc);
     if let Some(k) = catcher.filter(|&k| !released(sc, k)) {
         let w = &sc.world;
         let t = w.target().pos;

@@ -121,11 +121,11 @@ pub fn time_updates(
     clock: &dyn Fn() -> f64,
 ) -> Result<f64> {
     let b = rb.sample(batch, rng);
-    agents.update_round(&b, rng)?;
+    agents.update_round(&b)?;
     let t0 = clock();
     for _ in 0..rounds {
         let b = rb.sample(batch, rng);
-        agents.update_round(&b, rng)?;
+        agents.update_round(&b)?;
     }
     Ok(clock() - t0)
 }

@@ -194,7 +194,8 @@ where
     Ok(())
 }
 
-/// Draws every figure into `dir` as `<name>.svg` and `<name>.png`; returns the files written.
+/// Draws every figure into `dir` as `<name>.svg` (one format: results/ commits them); returns
+/// the files written.
 pub fn write_all(
     dir: &Path,
     series: &[Series],
@@ -236,15 +237,7 @@ pub fn write_all(
                 $draw(&root)?;
                 root.present().map_err(plot_err)?;
             }
-            let png = dir.join(format!("{}.png", $name));
-            {
-                let root = BitMapBackend::new(&png, $size).into_drawing_area();
-                root.fill(&WHITE).map_err(plot_err)?;
-                $draw(&root)?;
-                root.present().map_err(plot_err)?;
-            }
             written.push(svg);
-            written.push(png);
         }};
     }
     figure!("reward", (900, 500), |r| lines(

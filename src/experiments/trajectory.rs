@@ -112,7 +112,7 @@ fn draw<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Writes `base.svg` and `base.png` of the episode in `frames` (one episode's frames, start
+/// Writes `base.svg` of the episode in `frames` (one episode's frames, start
 /// included, as [`crate::evaluate::Evaluation::frames`] holds them, of a world of `team`);
 /// returns the files.
 pub fn write(
@@ -130,15 +130,9 @@ pub fn write(
         )));
     }
     font()?;
-    let (svg, png) = (base.with_extension("svg"), base.with_extension("png"));
+    let svg = base.with_extension("svg");
     {
         let root = SVGBackend::new(&svg, (640, 640)).into_drawing_area();
-        root.fill(&WHITE).map_err(plot_err)?;
-        draw(&root, frames, team, arena_half, title)?;
-        root.present().map_err(plot_err)?;
-    }
-    {
-        let root = BitMapBackend::new(&png, (640, 640)).into_drawing_area();
         root.fill(&WHITE).map_err(plot_err)?;
         draw(&root, frames, team, arena_half, title)?;
         root.present().map_err(plot_err)?;
@@ -146,7 +140,7 @@ pub fn write(
     let csv = base.with_extension("csv");
     std::fs::write(&csv, steps_csv(frames, team))
         .map_err(|e| Error::Input(format!("cannot write {}: {e}", csv.display())))?;
-    Ok(vec![svg, png, csv])
+    Ok(vec![svg, csv])
 }
 
 /// The frames as CSV, one row per step: the frame's header but the episode (step,

@@ -89,14 +89,6 @@ pub struct Maddpg {
     target_critic: BatchedMlp,
     actor_vars: Vec<Var>,
     critic_vars: Vec<Var>,
-    /// `train.twin_critics`: the second critic per chaser (`critic2.*`) and its target; the
-    /// critics' optimizer holds both sets of variables.
-    pub critic2_vm: Option<VarMap>,
-    pub target_critic2_vm: Option<VarMap>,
-    critic2_vars: Vec<Var>,
-    /// The actor loss and gradient norm of the last actor step, reported by rounds that
-    /// `train.policy_delay` leaves without one.
-    last_actor: (f64, f64),
     /// Plain Adam (no weight decay, as in openai/maddpg), with moments a checkpoint can hold.
     pub actor_opt: Adam,
     pub critic_opt: Adam,
@@ -159,17 +151,6 @@ impl Maddpg {
                 .collect::<Vec<_>>()
         };
         let (actor_vars, critic_vars) = (vars(&actor_vm), vars(&critic_vm));
-        // Drawn after everything else, so that runs without it keep their random stream.
-        let (critic2_vm, target_critic2_vm) = if cfg.twin_critics {
-            let vm = VarMap::new();
-            init_mlp(&vm, "critic2", n, &cd, rng)?;
-            let target = copy_vars(&vm)?;
-            (Some(vm), Some(target))
-        } else {
-            (None, None)
-        };
-        let critic2_vars = critic2_vm.as_ref().map(vars).unwrap_or_default();
-        let both: Vec<Var> = critic_vars.iter().chain(&critic2_vars).cloned().collect();
         Ok(Maddpg {
             cfg: *cfg,
             team,
@@ -178,13 +159,9 @@ impl Maddpg {
             target_actor: mlp(&target_actor_vm, "actor", &ad)?,
             target_critic: mlp(&target_critic_vm, "critic", &cd)?,
             actor_opt: Adam::new(actor_vars.clone(), cfg.actor_lr)?,
-            critic_opt: Adam::new(both, cfg.critic_lr)?,
+            critic_opt: Adam::new(critic_vars.clone(), cfg.critic_lr)?,
             actor_vars,
             critic_vars,
-            critic2_vm,
-            target_critic2_vm,
-            critic2_vars,
-            last_actor: (0.0, 0.0),
             actor_vm,
             critic_vm,
             target_actor_vm,
@@ -247,11 +224,10 @@ impl Maddpg {
         self.critic_opt.set_learning_rate(critic);
     }
 
-    /// One update round on the engine `train.engine` names; `rng` draws `train.target_noise`
-    /// (nothing when it is 0).
-    pub fn update_round(&mut self, b: &Batch, rng: &mut Rng) -> Result<Losses> {
+    /// One update round on the engine `train.engine` names.
+    pub fn update_round(&mut self, b: &Batch) -> Result<Losses> {
         match self.cfg.engine {
-            Engine::Fast => self.update_fast(b, rng),
+            Engine::Fast => self.update_fast(b),
             Engine::Candle => self.update(b),
         }
     }
@@ -341,15 +317,12 @@ impl Maddpg {
     /// Every parameter by checkpoint name (`actor.*`, `critic.*`, `target.actor.*`, ...).
     pub fn named_vars(&self) -> Vec<(String, Var)> {
         let mut out = Vec::new();
-        let mut nets = vec![
+        let nets = [
             ("", &self.actor_vm),
             ("", &self.critic_vm),
             ("target.", &self.target_actor_vm),
             ("target.", &self.target_critic_vm),
         ];
-        if let (Some(c2), Some(t2)) = (&self.critic2_vm, &self.target_critic2_vm) {
-            nets.extend([("", c2), ("target.", t2)]);
-        }
         for (prefix, vm) in nets {
             out.extend(
                 sorted_vars(vm)

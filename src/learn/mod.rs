@@ -1,5 +1,5 @@
 //! The learning layer: networks and their hand-written passes, Adam, the replay buffer, MADDPG's
-//! update, the curiosity module, the learned target, reward shaping, the training loop,
+//! update, the curiosity module, the learned target, the training loop,
 //! checkpoints, snapshots and the per-episode metric rows. It reads the environment layer,
 //! never the other way round.
 
@@ -12,6 +12,5 @@ pub mod metrics;
 pub mod nets;
 pub mod prey;
 pub mod replay;
-pub mod shaping;
 pub mod snapshot;
 pub mod trainer;

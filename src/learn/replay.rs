@@ -1,10 +1,8 @@
 //! The replay buffer: one flat `f32` ring of joint transitions, sampled with the trainer's RNG.
 //!
 //! A record is `obs [N * OBS] | act [N * 2] | rew [N] | next_obs [N * OBS] | terminated [1]`
-//! for `N` chasers with observations of `OBS` floats ([`crate::obs::obs_dim`]). `terminated` is
-//! 1.0 or 0.0, except for an m-step return (`train.n_step`), where it is
-//! `1 - gamma^(m-1) (1 - terminated)`: the update's `gamma (1 - terminated) Q'` is then the
-//! `gamma^m (1 - terminated) Q'` of that return, with no field added. A buffer made
+//! for `N` chasers with observations of `OBS` floats ([`crate::obs::obs_dim`]); `terminated` is
+//! 1.0 or 0.0 (truncation is not stored: it does not mask the bootstrap). A buffer made
 //! [`Replay::with_labels`] appends `label [N * 2]` to every record: the script's action for the
 //! record's state (`train.dagger`), which the actors imitate.
 //! No tensor is made per transition: a sample gathers rows into one contiguous [`Batch`], which
@@ -119,7 +117,7 @@ impl Replay {
     /// use maddpg_e::world::Team;
     /// let mut rb = Replay::with_labels(4, Team::default());
     /// let t = Transition { obs: &[0.0; 54], act: &[0.0; 6], rew: &[1.0; 3], next_obs: &[0.0; 54], terminated: false };
-    /// rb.push_labelled(&t, 0.0, &[0.5; 6]);
+    /// rb.push_labelled(&t, &[0.5; 6]);
     /// assert_eq!(rb.record_len(), 2 * 54 + 6 + 3 + 1 + 6);
     /// assert_eq!(rb.sample(2, &mut Rng::new(0)).label, vec![0.5; 12]);
     /// ```
@@ -206,17 +204,12 @@ impl Replay {
 
     /// Stores `t`, overwriting the oldest transition (after the kept ones) once full.
     pub fn push(&mut self, t: &Transition) {
-        self.push_masked(t, t.terminated as u8 as f32);
+        self.push_labelled(t, &[]);
     }
 
-    /// Stores `t` with `mask` in its `terminated` slot (an m-step return's; see the module).
-    pub fn push_masked(&mut self, t: &Transition, mask: f32) {
-        self.push_labelled(t, mask, &[]);
-    }
-
-    /// Stores `t` with `mask` in its `terminated` slot and `label` after it; `label` holds a
-    /// joint action in a buffer [`Replay::with_labels`], nothing in any other.
-    pub fn push_labelled(&mut self, t: &Transition, mask: f32, label: &[f32]) {
+    /// Stores `t` with `label` after it; `label` holds a joint action in a buffer
+    /// [`Replay::with_labels`], nothing in any other.
+    pub fn push_labelled(&mut self, t: &Transition, label: &[f32]) {
         let (n, obs_all, act_all, len) = (self.chasers, self.obs_all, self.act_all, self.rec);
         assert_eq!(label.len(), self.lab_all, "label size");
         debug_assert_eq!(t.obs.len(), obs_all);
@@ -235,7 +228,7 @@ impl Replay {
         a.copy_from_slice(t.act);
         r.copy_from_slice(t.rew);
         no.copy_from_slice(t.next_obs);
-        d[0] = mask;
+        d[0] = t.terminated as u8 as f32;
         d[1..].copy_from_slice(label);
         self.next = if self.next + 1 >= self.capacity {
             self.keep

@@ -31,10 +31,8 @@ use crate::obs::{obs_dim, observe};
 use crate::prey::{observe_prey, prey_obs_dim, prey_reward, Prey};
 use crate::replay::{Replay, Transition};
 use crate::rng::Rng;
-use crate::scenario::{Scenario, StepOutcome};
+use crate::scenario::Scenario;
 use crate::scripted::Policy;
-use crate::shaping::approach;
-use crate::world::MAX_MOVERS;
 
 /// The replay buffer `cfg` trains from: with labels for `train.dagger`.
 fn empty_replay(cfg: &Config) -> Replay {
@@ -54,8 +52,6 @@ struct Pending {
     next: Vec<f32>,
     ext: Vec<f64>,
     env: Vec<f64>,
-    /// The intrinsic reward when it is known at the step (all but eq. 13 under `relabel`).
-    intrinsic: Option<Vec<f64>>,
     terminated: bool,
 }
 
@@ -224,7 +220,6 @@ impl Trainer {
         if let Some(cfg) = self.pending_cfg.take() {
             self.apply_config(cfg);
         }
-        self.sc.contain_slack = self.contain_slack();
         self.sc.reset(&mut self.rng);
         self.last = None;
         observe(&self.sc, &mut self.obs);
@@ -276,8 +271,7 @@ impl Trainer {
         // Act: the actors' deterministic action plus Gaussian noise, clipped to [-1, 1]; in
         // the first `demo_episodes` the `demo_policy` script's action instead of the actors'.
         let demo = self.episode < self.cfg.train.demo_episodes;
-        // train.demo_noise scales the noise of the demonstration episodes.
-        let sigma = self.sums.sigma * if demo { self.cfg.train.demo_noise } else { 1.0 };
+        let sigma = self.sums.sigma;
         // train.dagger: the script's action for this state, stored as the step's label.
         let script = (demo || self.replay.labelled()).then(|| {
             let acts = Policy::from(self.cfg.train.demo_policy).actions(&self.sc);
@@ -319,8 +313,6 @@ impl Trainer {
             }
             None => None,
         };
-        // train.approach_shaping needs the distances before the step; nothing else does.
-        let before = (self.cfg.train.approach_shaping > 0.0).then(|| self.target_distances());
         let out = self.sc.step(&actions, target_act, &mut self.rng);
         self.last = Some(out);
         if let (Some(prey), Some(a)) = (self.prey.as_mut(), target_act) {
@@ -346,20 +338,6 @@ impl Trainer {
         let mean = |v: &[f64]| v.iter().sum::<f64>() / n as f64;
         self.sums.ext += mean(&ext);
         self.sums.env += mean(&env);
-        // train.penalty_ramp: the critics learn from r2-r4 scaled by the curriculum's factor.
-        let s = self.penalty_scale();
-        let (ext, env) = if s < 1.0 {
-            out.rewards[..n]
-                .iter()
-                .map(|r| r.with_penalties_scaled(s))
-                .unzip()
-        } else {
-            (ext, env)
-        };
-        let ext = match before {
-            Some(before) => self.shaped(ext, &before, &out),
-            None => ext,
-        };
 
         let relabel = self.cfg.train.algorithm == Algorithm::MaddpgE
             && self.cfg.emotion.timing == Timing::Relabel;
@@ -379,7 +357,7 @@ impl Trainer {
         };
         match intrinsic {
             // Stored now: one-step returns whose reward is known.
-            Some(intrinsic) if self.cfg.train.n_step == 1 => {
+            Some(intrinsic) => {
                 let rew = self.critic_rewards(&ext, &intrinsic);
                 let t = Transition {
                     obs: &self.obs,
@@ -388,19 +366,16 @@ impl Trainer {
                     next_obs: &next,
                     terminated: out.terminated,
                 };
-                self.replay
-                    .push_labelled(&t, out.terminated as u8 as f32, &label);
+                self.replay.push_labelled(&t, &label);
             }
-            // Kept aside to the episode's end: C_m is known only then, and an n-step return
-            // needs the steps after it.
-            intrinsic => self.pending.push(Pending {
+            // Kept aside to the episode's end: C_m is known only then.
+            None => self.pending.push(Pending {
                 obs: self.obs.clone(),
                 act: act.clone(),
                 label,
                 next: next.clone(),
                 ext,
                 env,
-                intrinsic,
                 terminated: out.terminated,
             }),
         }
@@ -419,82 +394,17 @@ impl Trainer {
         Ok(())
     }
 
-    /// Each chaser's distance to the target now.
-    fn target_distances(&self) -> [f64; MAX_MOVERS] {
-        let w = &self.sc.world;
-        let mut d = [0.0; MAX_MOVERS];
-        for (di, c) in d.iter_mut().zip(w.chasers()) {
-            *di = c.pos.distance(w.target().pos);
-        }
-        d
-    }
-
-    /// `ext` plus `train.approach_shaping`'s potential-based term (`src/learn/shaping.rs`).
-    fn shaped(&self, mut ext: Vec<f64>, before: &[f64], out: &StepOutcome) -> Vec<f64> {
-        let (k, gamma) = (self.cfg.train.approach_shaping, self.cfg.train.gamma);
-        for (i, e) in ext.iter_mut().enumerate() {
-            *e += approach(k, gamma, before[i], out.distance[i], out.terminated);
-        }
-        ext
-    }
-
-    /// The factor of r2-r4 in what the critics learn from in this episode (`train.penalty_ramp`).
-    fn penalty_scale(&self) -> f64 {
-        match self.cfg.train.penalty_ramp {
-            0 => 1.0,
-            ramp => (self.episode as f64 / ramp as f64).min(1.0),
-        }
-    }
-
-    /// Stores the episode's held transitions, each with the critics' rewards `rews[t]`: as they
-    /// are for `train.n_step = 1`, else as m-step returns, `sum_{k<m} gamma^k r_{t+k}` with
-    /// the observation m steps on, where m = n or the steps left in the episode; the
-    /// `terminated` slot carries the bootstrap's `gamma^(m-1)` (see `src/replay.rs`).
+    /// Stores the episode's held transitions, each with the critics' rewards `rews[t]`.
     fn store_returns(&mut self, pending: &[Pending], rews: &[Vec<f32>]) {
-        let n = self.cfg.train.n_step;
-        let gamma = self.cfg.train.gamma;
-        for t in 0..pending.len() {
-            let m = n.min(pending.len() - t);
-            let last = &pending[t + m - 1];
-            let (rew, mask) = if m == 1 {
-                (rews[t].clone(), last.terminated as u8 as f32)
-            } else {
-                let mut sum = vec![0.0f64; rews[t].len()];
-                let mut g = 1.0;
-                for r in &rews[t..t + m] {
-                    for (s, &x) in sum.iter_mut().zip(r) {
-                        *s += g * x as f64;
-                    }
-                    g *= gamma;
-                }
-                let live = if last.terminated { 0.0 } else { 1.0 };
-                let mask = 1.0 - gamma.powi(m as i32 - 1) * live;
-                (sum.iter().map(|&x| x as f32).collect(), mask as f32)
+        for (p, rew) in pending.iter().zip(rews) {
+            let t = Transition {
+                obs: &p.obs,
+                act: &p.act,
+                rew,
+                next_obs: &p.next,
+                terminated: p.terminated,
             };
-            let p = &pending[t];
-            self.replay.push_labelled(
-                &Transition {
-                    obs: &p.obs,
-                    act: &p.act,
-                    rew: &rew,
-                    next_obs: &last.next,
-                    terminated: last.terminated,
-                },
-                mask,
-                &p.label,
-            );
-        }
-    }
-
-    /// The tolerance `train.success_ramp` adds to eq. 15's distance in this episode: touch's
-    /// `R_i + R_t` in the first, shrinking linearly to the paper's `R_i - R_t` at the ramp's end.
-    fn contain_slack(&self) -> f64 {
-        match self.cfg.train.success_ramp {
-            0 => 0.0,
-            ramp => {
-                let left = (1.0 - self.episode as f64 / ramp as f64).max(0.0);
-                2.0 * self.cfg.world.target.radius * left
-            }
+            self.replay.push_labelled(&t, &p.label);
         }
     }
 
@@ -516,7 +426,7 @@ impl Trainer {
             self.replay
                 .sample_kept(&mut batch, t.demo_batch, &mut self.rng);
         }
-        let losses = self.agents.update_round(&batch, &mut self.rng)?;
+        let losses = self.agents.update_round(&batch)?;
         if let Some(icm) = self.icm.as_mut() {
             self.sums.icm_loss += icm.update(&batch, self.cfg.train.grad_clip)?;
         }
@@ -545,12 +455,9 @@ impl Trainer {
         let pending = std::mem::take(&mut self.pending);
         let rews: Vec<Vec<f32>> = pending
             .iter()
-            .map(|p| match &p.intrinsic {
-                Some(i) => self.critic_rewards(&p.ext, i),
-                None => {
-                    let intrinsic: Vec<f64> = p.env.iter().map(|e| coef * e).collect();
-                    self.critic_rewards(&p.ext, &intrinsic)
-                }
+            .map(|p| {
+                let intrinsic: Vec<f64> = p.env.iter().map(|e| coef * e).collect();
+                self.critic_rewards(&p.ext, &intrinsic)
             })
             .collect();
         self.store_returns(&pending, &rews);

@@ -32,7 +32,7 @@ pub fn schema_json() -> String {
 }
 
 /// The schema: frame, observation and metric layouts and world counts for `cfg`'s world, and
-/// both presets.
+/// every preset.
 pub fn schema_json_for(cfg: &Config) -> String {
     let team = cfg.team();
     let presets: serde_json::Map<String, serde_json::Value> = PRESETS

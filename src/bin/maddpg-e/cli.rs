@@ -97,9 +97,8 @@ enum Command {
         model: Option<PathBuf>,
         /// A scripted team instead of a model: still (every chaser brakes and stands), greedy
         /// (straight at the target), encircle, nearest (the nearest chaser goes in, the
-        /// others stand), close (the nearest goes in, the others take a ring around the
-        /// target), gather (nearest, then the others come in once the catcher is within 0.3),
-        /// flank (gather, with a holder beyond the target coming in at once) or wait (gather,
+        /// others stand), gather (nearest, then the others come in once the catcher is within
+        /// 0.3) or wait (gather,
         /// with the catcher standing off at 0.3 until a holder is within 0.28).
         #[arg(long)]
         policy: Option<String>,
@@ -119,8 +118,8 @@ enum Command {
         /// contain or touch; default: the model's config.
         #[arg(long)]
         criterion: Option<String>,
-        /// Also draw the first episode's paths (the paper's Figures 4 and 8) into FIGURE.svg
-        /// and FIGURE.png, and write its steps (positions, speeds, distances) to FIGURE.csv.
+        /// Also draw the first episode's paths (the paper's Figures 4 and 8) into FIGURE.svg,
+        /// and write its steps (positions, speeds, distances) to FIGURE.csv.
         #[arg(long, value_name = "FIGURE")]
         figure: Option<PathBuf>,
     },
@@ -547,12 +546,20 @@ fn train(cfg: Config, out: &std::path::Path, existing: Existing) -> Result<i32, 
     let bar = ProgressBar::new(cfg.train.episodes as u64);
     bar.set_style(
         ProgressStyle::with_template(
-            "{elapsed_precise} [{bar:30}] {pos}/{len} episodes, ETA {eta}",
+            "{elapsed_precise} [{bar:30}] {pos}/{len} episodes, {msg}, ETA {eta}",
         )
         .expect("a valid template")
         .progress_chars("=> "),
     );
-    let progress = |n: usize| bar.set_position(n as u64);
+    let progress = |n: usize, success: f64| {
+        bar.set_position(n as u64);
+        // The rolling success, as the page shows it beside its charts.
+        bar.set_message(format!(
+            "success {:.0} % (last {})",
+            100.0 * success,
+            run::ROLLING
+        ));
+    };
     let outcome = run::train_in(cfg, out, existing, &progress);
     bar.finish_and_clear();
     match outcome? {

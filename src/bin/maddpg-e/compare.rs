@@ -31,8 +31,16 @@ pub struct Request {
     pub seeds: Vec<u64>,
     pub algos: Vec<String>,
     pub preset: String,
-    /// The resolved config (preset, `--config`, `--set`) that every run starts from.
+    /// The resolved config (preset, `--config`, `--set`) that every run starts from. Read
+    /// through [`Config::from_json`], so that an earlier request naming a retired option at its
+    /// neutral value still reads.
+    #[serde(deserialize_with = "config_from_json")]
     pub config: Config,
+}
+
+fn config_from_json<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Config, D::Error> {
+    let v = serde_json::Value::deserialize(d)?;
+    Config::from_json(&v.to_string()).map_err(serde::de::Error::custom)
 }
 
 /// The paper's order: MADDPG-E, MADDPG-ICM, MADDPG.
@@ -188,7 +196,7 @@ pub fn run_local(req: &Request, out: &Path, jobs: usize, existing: Existing) -> 
         .expect("a valid template")
         .progress_chars("=> "),
     );
-    let per_run = ProgressStyle::with_template("  {prefix:24} [{bar:30}] {pos}/{len}")
+    let per_run = ProgressStyle::with_template("  {prefix:24} [{bar:30}] {pos}/{len} {msg}")
         .expect("a valid template")
         .progress_chars("=> ");
     let terminal = !multi.is_hidden();
@@ -211,9 +219,10 @@ pub fn run_local(req: &Request, out: &Path, jobs: usize, existing: Existing) -> 
                 let bar = multi.add(ProgressBar::new(req.episodes as u64));
                 bar.set_style(per_run.clone());
                 bar.set_prefix(name.clone());
-                let progress = |n: usize| {
+                let progress = |n: usize, success: f64| {
                     let before = done_eps[k].swap(n, Ordering::SeqCst);
                     bar.set_position(n as u64);
+                    bar.set_message(format!("success {:.0} %", 100.0 * success));
                     if n >= before {
                         overall.inc((n - before) as u64);
                     }

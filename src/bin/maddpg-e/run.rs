@@ -145,8 +145,12 @@ fn cut_csv(path: &Path, episodes: usize) -> Result<(), Error> {
     )))
 }
 
-/// Progress of one run: episodes done so far (called after every episode).
-pub type Progress<'a> = &'a (dyn Fn(usize) + Sync);
+/// Progress of one run, called after every episode: the episodes done so far and the rolling
+/// success, the fraction of the last (up to) [`ROLLING`] episodes that found the target.
+pub type Progress<'a> = &'a (dyn Fn(usize, f64) + Sync);
+
+/// The window of the progress bar's rolling success (the page's too).
+pub const ROLLING: usize = 100;
 
 /// Trains `cfg` in `dir` to the end (or to a signal).
 pub fn train_in(
@@ -218,14 +222,24 @@ pub fn train_in(
     let mut snaps = SnapshotStats::default();
     // The last snapshot's sync and rename, on its own thread while training goes on.
     let mut syncing: Option<Syncing> = None;
-    progress(tr.episodes_done());
+    // The rolling success counts this session's episodes (a resumed run's window starts afresh).
+    let mut window = std::collections::VecDeque::with_capacity(ROLLING);
+    let rate = |w: &std::collections::VecDeque<bool>| match w.len() {
+        0 => 0.0,
+        k => w.iter().filter(|&&x| x).count() as f64 / k as f64,
+    };
+    progress(tr.episodes_done(), rate(&window));
     while !tr.finished() {
         tr.run_episode()?;
         for r in tr.take_rows() {
             writeln!(csv, "{}", r.csv_line()).map_err(|e| io(dir, EPISODES, e))?;
+            if window.len() == ROLLING {
+                window.pop_front();
+            }
+            window.push_back(r.score > 0.0);
         }
         let n = tr.episodes_done();
-        progress(n);
+        progress(n, rate(&window));
         let stop = STOP.load(Ordering::SeqCst);
         if (n % every == 0 || stop) && !tr.finished() {
             // The CSV reaches the snapshot's episode before the snapshot exists.

@@ -20,7 +20,7 @@
 //! assert_eq!(rows[0].episode, 1);
 //! ```
 
-use crate::config::{Algorithm, Config, Engine, RewardMode, TargetBehaviour, Timing};
+use crate::config::{Algorithm, Config, Engine, TargetBehaviour, Timing};
 use crate::emotion::Emotion;
 use crate::error::Result;
 use crate::frame::push_frame;
@@ -29,10 +29,15 @@ use crate::maddpg::{action_pairs, Losses, Maddpg};
 use crate::metrics::MetricRow;
 use crate::obs::{obs_dim, observe};
 use crate::prey::{observe_prey, prey_obs_dim, prey_reward, Prey};
-use crate::replay::{Replay, Transition};
+use crate::replay::Replay;
 use crate::rng::Rng;
 use crate::scenario::Scenario;
-use crate::scripted::Policy;
+
+mod explore;
+mod restore;
+mod returns;
+
+use returns::Pending;
 
 /// The replay buffer `cfg` trains from: with labels for `train.dagger`.
 fn empty_replay(cfg: &Config) -> Replay {
@@ -41,18 +46,6 @@ fn empty_replay(cfg: &Config) -> Replay {
         true => Replay::with_labels(capacity, team),
         false => Replay::new(capacity, team),
     }
-}
-
-/// A transition of the running episode, kept aside until C_m is known (`relabel` timing).
-struct Pending {
-    obs: Vec<f32>,
-    act: Vec<f32>,
-    /// The script's action for `obs` (`train.dagger`); empty without.
-    label: Vec<f32>,
-    next: Vec<f32>,
-    ext: Vec<f64>,
-    env: Vec<f64>,
-    terminated: bool,
 }
 
 /// Sums over the running episode.
@@ -203,19 +196,6 @@ impl Trainer {
         self.sc.cfg.reward = cfg.reward;
     }
 
-    /// SPEC 4: sigma decays linearly from noise_start to noise_end over the first
-    /// `noise_decay` of the episodes.
-    fn noise_sigma(&self) -> f64 {
-        let t = &self.cfg.train;
-        let span = t.noise_decay * t.episodes as f64;
-        let frac = if span > 0.0 {
-            (self.episode as f64 / span).min(1.0)
-        } else {
-            1.0
-        };
-        t.noise_start + (t.noise_end - t.noise_start) * frac
-    }
-
     fn start_episode(&mut self) {
         if let Some(cfg) = self.pending_cfg.take() {
             self.apply_config(cfg);
@@ -268,42 +248,7 @@ impl Trainer {
             self.between_episodes = false;
             self.start_episode();
         }
-        // Act: the actors' deterministic action plus Gaussian noise, clipped to [-1, 1]; in
-        // the first `demo_episodes` the `demo_policy` script's action instead of the actors'.
-        let demo = self.episode < self.cfg.train.demo_episodes;
-        let sigma = self.sums.sigma;
-        // train.dagger: the script's action for this state, stored as the step's label.
-        let script = (demo || self.replay.labelled()).then(|| {
-            let acts = Policy::from(self.cfg.train.demo_policy).actions(&self.sc);
-            acts.iter()
-                .flatten()
-                .map(|&a| a as f32)
-                .collect::<Vec<f32>>()
-        });
-        let label = match (self.replay.labelled(), &script) {
-            (true, Some(s)) => s.clone(),
-            _ => Vec::new(),
-        };
-        let mut act = match script {
-            Some(acts) if demo => acts,
-            _ => self.agents.act(&self.obs)?,
-        };
-        let rho = self.cfg.train.noise_corr;
-        if rho == 0.0 {
-            for a in &mut act {
-                *a = (*a as f64 + sigma * self.rng.normal()).clamp(-1.0, 1.0) as f32;
-            }
-        } else {
-            // train.noise_corr: AR(1) noise with spread sigma, fresh at the episode's first step.
-            let fresh = self.sc.t == 0;
-            self.noise.resize(act.len(), 0.0);
-            let keep = (1.0 - rho * rho).sqrt();
-            for (a, n) in act.iter_mut().zip(&mut self.noise) {
-                let e = sigma * self.rng.normal();
-                *n = if fresh { e } else { rho * *n + keep * e };
-                *a = (*a as f64 + *n).clamp(-1.0, 1.0) as f32;
-            }
-        }
+        let (act, label) = self.act()?;
         let actions = action_pairs(&act);
         // The learned target acts like a chaser: its actor plus the same noise, clipped.
         let target_act = match &self.prey {
@@ -339,46 +284,7 @@ impl Trainer {
         self.sums.ext += mean(&ext);
         self.sums.env += mean(&env);
 
-        let relabel = self.cfg.train.algorithm == Algorithm::MaddpgE
-            && self.cfg.emotion.timing == Timing::Relabel;
-        // Everything but eq. 13 under `relabel` (whose C_m waits for the episode's end).
-        let intrinsic: Option<Vec<f64>> = match self.cfg.train.algorithm {
-            Algorithm::MaddpgE if relabel => None,
-            // eq. 13 with C_{m-1} (causal timing)
-            Algorithm::MaddpgE => Some(env.iter().map(|e| self.sums.causal_c * e).collect()),
-            Algorithm::MaddpgIcm => {
-                let icm = self.icm.as_ref().expect("maddpg-icm has its module");
-                let b = icm.bonus(&self.obs, &act, &next)?;
-                let b: Vec<f64> = b.iter().map(|&x| x as f64).collect();
-                self.sums.bonus += mean(&b);
-                Some(b)
-            }
-            Algorithm::Maddpg => Some(vec![0.0; n]),
-        };
-        match intrinsic {
-            // Stored now: one-step returns whose reward is known.
-            Some(intrinsic) => {
-                let rew = self.critic_rewards(&ext, &intrinsic);
-                let t = Transition {
-                    obs: &self.obs,
-                    act: &act,
-                    rew: &rew,
-                    next_obs: &next,
-                    terminated: out.terminated,
-                };
-                self.replay.push_labelled(&t, &label);
-            }
-            // Kept aside to the episode's end: C_m is known only then.
-            None => self.pending.push(Pending {
-                obs: self.obs.clone(),
-                act: act.clone(),
-                label,
-                next: next.clone(),
-                ext,
-                env,
-                terminated: out.terminated,
-            }),
-        }
+        self.store_step(&act, label, &next, (ext, env), out.terminated)?;
 
         // openai/maddpg: one round every `update_every` steps once the buffer holds enough.
         let t = &self.cfg.train;
@@ -392,30 +298,6 @@ impl Trainer {
             self.between_episodes = true;
         }
         Ok(())
-    }
-
-    /// Stores the episode's held transitions, each with the critics' rewards `rews[t]`.
-    fn store_returns(&mut self, pending: &[Pending], rews: &[Vec<f32>]) {
-        for (p, rew) in pending.iter().zip(rews) {
-            let t = Transition {
-                obs: &p.obs,
-                act: &p.act,
-                rew,
-                next_obs: &p.next,
-                terminated: p.terminated,
-            };
-            self.replay.push_labelled(&t, &p.label);
-        }
-    }
-
-    /// What each critic learns from (SPEC 2): the team mean R(t) for all, or each its own R_i.
-    fn critic_rewards(&self, ext: &[f64], intrinsic: &[f64]) -> Vec<f32> {
-        let n = ext.len();
-        let total: Vec<f64> = ext.iter().zip(intrinsic).map(|(e, i)| e + i).collect();
-        match self.cfg.reward.mode {
-            RewardMode::Team => vec![(total.iter().sum::<f64>() / n as f64) as f32; n],
-            RewardMode::Individual => total.iter().map(|&x| x as f32).collect(),
-        }
     }
 
     fn update(&mut self) -> Result<()> {
@@ -452,15 +334,7 @@ impl Trainer {
             (Algorithm::MaddpgE, Timing::Causal) => self.sums.causal_c,
             _ => 0.0,
         };
-        let pending = std::mem::take(&mut self.pending);
-        let rews: Vec<Vec<f32>> = pending
-            .iter()
-            .map(|p| {
-                let intrinsic: Vec<f64> = p.env.iter().map(|e| coef * e).collect();
-                self.critic_rewards(&p.ext, &intrinsic)
-            })
-            .collect();
-        self.store_returns(&pending, &rews);
+        self.store_held(coef);
         if self.cfg.train.demo_bc > 0.0 && self.episode + 1 == self.cfg.train.demo_episodes {
             // The last demonstration is stored: keep them all (train.demo_bc).
             self.replay.protect();
@@ -559,146 +433,5 @@ impl Trainer {
             v.extend(prey.named_vars());
         }
         v
-    }
-
-    /// The weights and the config, as safetensors bytes.
-    pub fn save_checkpoint(&self) -> Result<Vec<u8>> {
-        crate::checkpoint::save(&self.cfg, &self.named_vars())
-    }
-
-    /// The whole training state (see [`crate::snapshot`]) as bytes, between episodes only.
-    pub fn snapshot(&self) -> Result<Vec<u8>> {
-        crate::snapshot::to_bytes(&self.snapshot_parts()?)
-    }
-
-    /// What a snapshot holds, borrowed where it is large (the replay buffer).
-    pub fn snapshot_parts(&self) -> Result<crate::snapshot::Parts<'_>> {
-        if !self.between_episodes {
-            return Err(crate::Error::Input(
-                "a snapshot is taken between episodes only".into(),
-            ));
-        }
-        let (replay, replay_next) = self.replay.raw();
-        let mut opts = vec![
-            ("actor", &self.agents.actor_opt),
-            ("critic", &self.agents.critic_opt),
-        ];
-        if let Some(icm) = &self.icm {
-            opts.push(("icm", &icm.opt));
-        }
-        if let Some(prey) = &self.prey {
-            opts.extend([
-                ("prey_actor", &prey.actor_opt),
-                ("prey_critic", &prey.critic_opt),
-            ]);
-        }
-        let (prey_replay, prey_replay_next) = match &self.prey {
-            Some(p) => (Some((p.replay_raw().0, p.record_len())), p.replay_raw().1),
-            None => (None, 0),
-        };
-        Ok(crate::snapshot::Parts {
-            cfg: &self.cfg,
-            state: crate::snapshot::State {
-                episode: self.episode,
-                total_steps: self.total_steps,
-                updates: self.updates,
-                rng: self.rng.state(),
-                emotion: self.emotion.state(),
-                replay_next,
-                replay_kept: self.replay.kept(),
-                prey_replay_next,
-                opt_steps: opts
-                    .iter()
-                    .map(|(n, o)| (n.to_string(), o.steps()))
-                    .collect(),
-            },
-            vars: self.named_vars(),
-            moments: opts
-                .iter()
-                .map(|(n, o)| (n.to_string(), o.moments()))
-                .collect(),
-            replay: (replay, self.replay.record_len()),
-            prey_replay,
-        })
-    }
-
-    /// A trainer restored from [`Trainer::snapshot`] bytes: it continues exactly where the
-    /// snapshotted one stood. A corrupt or mismatched snapshot is an error.
-    pub fn restore(bytes: &[u8]) -> Result<Trainer> {
-        let mut snap = crate::snapshot::from_bytes(bytes)?;
-        let mut tr = Trainer::new(snap.cfg.clone())?;
-        crate::checkpoint::copy_tensors(&snap.tensors, &tr.named_vars())?;
-        tr.agents.actors_changed();
-        if let Some(icm) = &tr.icm {
-            icm.params_changed();
-        }
-        let st = &snap.state;
-        let step_of = |name: &str| {
-            st.opt_steps
-                .iter()
-                .find(|(n, _)| n == name)
-                .map(|(_, s)| *s)
-                .ok_or_else(|| crate::Error::Checkpoint(format!("no optimizer state for {name}")))
-        };
-        tr.agents
-            .actor_opt
-            .restore(&snap.moments("actor")?, step_of("actor")?)?;
-        tr.agents
-            .critic_opt
-            .restore(&snap.moments("critic")?, step_of("critic")?)?;
-        if let Some(icm) = tr.icm.as_mut() {
-            icm.opt.restore(&snap.moments("icm")?, step_of("icm")?)?;
-        }
-        if let Some(prey) = tr.prey.as_mut() {
-            for (name, opt) in [
-                ("prey_actor", &mut prey.actor_opt),
-                ("prey_critic", &mut prey.critic_opt),
-            ] {
-                opt.restore(&snap.moments(name)?, step_of(name)?)?;
-            }
-            let data = snap.prey_replay.take().ok_or_else(|| {
-                crate::Error::Checkpoint("no replay buffer for the learned target".into())
-            })?;
-            prey.restore_replay(data, st.prey_replay_next)?;
-        }
-        tr.replay = Replay::from_raw(empty_replay(&tr.cfg), snap.replay, st.replay_next)?
-            .with_kept(st.replay_kept)?;
-        tr.rng = Rng::from_state(&st.rng);
-        tr.emotion.restore(&st.emotion);
-        tr.episode = st.episode;
-        tr.total_steps = st.total_steps;
-        tr.updates = st.updates;
-        tr.between_episodes = true;
-        Ok(tr)
-    }
-
-    /// Loads weights saved by [`Trainer::save_checkpoint`] of a same-shaped model; on any
-    /// mismatch or corruption returns an error and changes nothing.
-    pub fn load_checkpoint(&mut self, bytes: &[u8]) -> Result<()> {
-        let (theirs, ours) = (
-            crate::checkpoint::read_config(bytes)?.team(),
-            self.cfg.team(),
-        );
-        if theirs != ours {
-            let same_world = (theirs.chasers, theirs.obstacles) == (ours.chasers, ours.obstacles);
-            return Err(crate::Error::Checkpoint(match same_world {
-                // Same world, another observation layout.
-                true => format!(
-                    "the model observes with task.obs_catcher = {}, this run with {}: set task.obs_catcher = {} to load it",
-                    theirs.obs_catcher, ours.obs_catcher, theirs.obs_catcher
-                ),
-                false => format!(
-                    "the model is for {} chasers and {} obstacles, this run has {} and {}: start a run with world.chasers = {} and world.obstacles = {} to load it",
-                    theirs.chasers, theirs.obstacles, ours.chasers, ours.obstacles, theirs.chasers, theirs.obstacles
-                ),
-            }));
-        }
-        let loaded = crate::checkpoint::load_into(bytes, &self.named_vars());
-        // Even a refused checkpoint may have been read in part: never act on stale weights.
-        self.agents.actors_changed();
-        if let Some(icm) = &self.icm {
-            icm.params_changed();
-        }
-        loaded
     }
 }

@@ -12,15 +12,15 @@ use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Mutex;
 use std::time::{Duration, Instant};
 
+use clap::Args;
 use indicatif::{MultiProgress, ProgressBar, ProgressStyle};
 use serde::{Deserialize, Serialize};
 
 use maddpg_e::config::{Algorithm, Config, Start};
-use maddpg_e::experiments::curve::{parse_episodes, Curve};
-use maddpg_e::experiments::figures;
-use maddpg_e::experiments::summary::{self, RunSummary, Series};
 use maddpg_e::Error;
 
+use crate::cli::ConfigArgs;
+use crate::gather::gather;
 use crate::run::{self, Existing, Outcome};
 
 /// What a comparison runs; saved as `compare.json`.
@@ -164,7 +164,7 @@ impl Request {
 
 /// The preset's config with the request's experiment and episodes: what a request's config is
 /// when no `--config`, `--criterion` or `--set` changed it.
-fn request_base(r: &Request) -> Result<Config, Error> {
+pub(crate) fn request_base(r: &Request) -> Result<Config, Error> {
     let mut c = Config::preset(&r.preset)?;
     c.task.start = Start::parse(&r.experiment)?;
     c.train.episodes = r.episodes;
@@ -186,25 +186,13 @@ pub fn run_local(req: &Request, out: &Path, jobs: usize, existing: Existing) -> 
         .map(|(a, s)| req.run_config(a, *s))
         .collect::<Result<Vec<Config>, Error>>()?;
     run::catch_signals();
-    let multi = MultiProgress::new();
     let total = (runs.len() * req.episodes) as u64;
-    let overall = multi.add(ProgressBar::new(total));
-    overall.set_style(
-        ProgressStyle::with_template(
-            "{elapsed_precise} all runs [{bar:30}] {pos}/{len} episodes, ETA {eta} {msg}",
-        )
-        .expect("a valid template")
-        .progress_chars("=> "),
-    );
-    let per_run = ProgressStyle::with_template("  {prefix:24} [{bar:30}] {pos}/{len} {msg}")
-        .expect("a valid template")
-        .progress_chars("=> ");
+    let (multi, overall, per_run) = progress_bars(total);
     let terminal = !multi.is_hidden();
     let next = AtomicUsize::new(0);
     let done_eps: Vec<AtomicUsize> = runs.iter().map(|_| AtomicUsize::new(0)).collect();
-    let errors: Mutex<Vec<String>> = Mutex::new(Vec::new());
-    let interrupted = AtomicUsize::new(0);
-    let finished = AtomicUsize::new(0);
+    let tally = Tally::default();
+    let finished = &tally.finished;
     let t0 = Instant::now();
     let last_line = Mutex::new(Instant::now());
     std::thread::scope(|scope| {
@@ -242,51 +230,92 @@ pub fn run_local(req: &Request, out: &Path, jobs: usize, existing: Existing) -> 
                     }
                 };
                 let dir = run::run_dir(out, algo, *seed);
-                match run::train_in(configs[k].clone(), &dir, run_existing, &progress) {
-                    Ok(Outcome::Finished(s)) => {
-                        finished.fetch_add(1, Ordering::SeqCst);
-                        let line = format!(
-                            "{name}: done, greedy success {:.3}, {} s",
-                            s["greedy_success"].as_f64().unwrap_or(f64::NAN),
-                            s["seconds"]
-                        );
-                        if terminal {
-                            multi.println(line).ok();
-                        } else {
-                            eprintln!("compare: {line}");
-                        }
-                    }
-                    Ok(Outcome::Interrupted(n)) => {
-                        interrupted.fetch_add(1, Ordering::SeqCst);
-                        let _ = multi.println(format!(
-                            "{name}: interrupted at episode {n}, checkpoint written"
-                        ));
-                    }
-                    Err(e) => errors
-                        .lock()
-                        .expect("error lock")
-                        .push(format!("{name}: {e}")),
-                }
+                let outcome = run::train_in(configs[k].clone(), &dir, run_existing, &progress);
+                tally.record(&name, outcome, &multi, terminal);
                 bar.finish_and_clear();
                 multi.remove(&bar);
             });
         }
     });
     overall.finish_and_clear();
-    let errors = errors.into_inner().expect("error lock");
+    let interrupted = tally.interrupted.load(Ordering::SeqCst);
+    let errors = tally.errors.into_inner().expect("error lock");
     for e in &errors {
         eprintln!("maddpg-e: {e}");
     }
     if run::STOP.load(Ordering::SeqCst) {
         eprintln!(
             "maddpg-e: comparison interrupted ({} runs stopped with a checkpoint); continue it with `maddpg-e compare --resume {}`",
-            interrupted.load(Ordering::SeqCst),
+            interrupted,
             out.display()
         );
         return Ok(130);
     }
     gather(out)?;
     Ok(if errors.is_empty() { 0 } else { 1 })
+}
+
+/// The overall bar, and the style of each run's bar.
+fn progress_bars(total: u64) -> (MultiProgress, ProgressBar, ProgressStyle) {
+    let multi = MultiProgress::new();
+    let overall = multi.add(ProgressBar::new(total));
+    overall.set_style(
+        ProgressStyle::with_template(
+            "{elapsed_precise} all runs [{bar:30}] {pos}/{len} episodes, ETA {eta} {msg}",
+        )
+        .expect("a valid template")
+        .progress_chars("=> "),
+    );
+    let per_run = ProgressStyle::with_template("  {prefix:24} [{bar:30}] {pos}/{len} {msg}")
+        .expect("a valid template")
+        .progress_chars("=> ");
+    (multi, overall, per_run)
+}
+
+/// How the runs of a comparison ended, counted across its worker threads.
+#[derive(Default)]
+struct Tally {
+    errors: Mutex<Vec<String>>,
+    interrupted: AtomicUsize,
+    finished: AtomicUsize,
+}
+
+impl Tally {
+    /// Counts one run's outcome and says it (above the bars on a terminal, else a log line).
+    fn record(
+        &self,
+        name: &str,
+        outcome: Result<Outcome, Error>,
+        multi: &MultiProgress,
+        terminal: bool,
+    ) {
+        match outcome {
+            Ok(Outcome::Finished(s)) => {
+                self.finished.fetch_add(1, Ordering::SeqCst);
+                let line = format!(
+                    "{name}: done, greedy success {:.3}, {} s",
+                    s["greedy_success"].as_f64().unwrap_or(f64::NAN),
+                    s["seconds"]
+                );
+                if terminal {
+                    multi.println(line).ok();
+                } else {
+                    eprintln!("compare: {line}");
+                }
+            }
+            Ok(Outcome::Interrupted(n)) => {
+                self.interrupted.fetch_add(1, Ordering::SeqCst);
+                let _ = multi.println(format!(
+                    "{name}: interrupted at episode {n}, checkpoint written"
+                ));
+            }
+            Err(e) => self
+                .errors
+                .lock()
+                .expect("error lock")
+                .push(format!("{name}: {e}")),
+        }
+    }
 }
 
 /// The `train` line of every run, for GNU parallel or a Slurm array; writes the request so that
@@ -323,136 +352,89 @@ fn shell_quote(s: &str) -> String {
     }
 }
 
-/// The run folders under `out` (`<algo>/seed<k>`), in the paper's algorithm order, seeds ascending.
-fn run_folders(out: &Path) -> Vec<(String, u64, PathBuf)> {
-    let mut found = Vec::new();
-    for algo in ALL_ALGOS {
-        let Ok(entries) = std::fs::read_dir(out.join(algo)) else {
-            continue;
-        };
-        let mut seeds: Vec<(u64, PathBuf)> = entries
-            .filter_map(|e| e.ok())
-            .filter_map(|e| {
-                let name = e.file_name().to_string_lossy().to_string();
-                name.strip_prefix("seed")?
-                    .parse::<u64>()
-                    .ok()
-                    .map(|s| (s, e.path()))
-            })
-            .collect();
-        seeds.sort();
-        found.extend(seeds.into_iter().map(|(s, p)| (algo.to_string(), s, p)));
-    }
-    found
+#[derive(Args)]
+pub struct CompareArgs {
+    /// fixed1, fixed2 or random.
+    #[arg(long, default_value = "fixed1")]
+    experiment: String,
+    /// Seeds: 1-5, 11,12,13 or 1-3,7.
+    #[arg(long, default_value = "1-5")]
+    seeds: String,
+    /// Algorithms, comma-separated (default: all three).
+    #[arg(long, default_value = "maddpg-e,maddpg-icm,maddpg")]
+    algos: String,
+    /// The comparison's folder: DIR/<algo>/seed<k>/ per run, summary and figures in DIR.
+    #[arg(long, required_unless_present_any = ["resume", "gather"])]
+    out: Option<PathBuf>,
+    /// Runs at a time (default: the number of cores; each run uses one thread).
+    #[arg(long)]
+    jobs: Option<usize>,
+    /// Continue the comparison in DIR: finished runs are kept, the others resume.
+    #[arg(long, value_name = "DIR", conflicts_with_all = ["gather", "plan", "out"])]
+    resume: Option<PathBuf>,
+    /// Print one `train ... --resume` line per run (for GNU parallel or a Slurm array) instead
+    /// of running them; `--gather DIR` summarises them afterwards.
+    #[arg(long, conflicts_with = "gather")]
+    plan: bool,
+    /// Build the summary and figures from the runs in DIR that have finished.
+    #[arg(long, value_name = "DIR", conflicts_with = "out")]
+    gather: Option<PathBuf>,
+    /// Replace the comparison in --out.
+    #[arg(long)]
+    force: bool,
+    #[command(flatten)]
+    config: ConfigArgs,
 }
 
-/// A finished run's curve: `curve.csv`, or rebuilt from `episodes.csv` when it is missing.
-fn load_curve(dir: &Path) -> Result<Curve, Error> {
-    let at = |f: &str| dir.join(f);
-    let read = |p: PathBuf| {
-        std::fs::read_to_string(&p)
-            .map_err(|e| Error::Input(format!("cannot read {}: {e}", p.display())))
-    };
-    if at(run::CURVE).exists() {
-        Curve::parse(&read(at(run::CURVE))?)
-            .map_err(|e| Error::Input(format!("{}: {e}", dir.display())))
-    } else {
-        let rows = parse_episodes(&read(at(run::EPISODES))?)
-            .map_err(|e| Error::Input(format!("{}: {e}", dir.display())))?;
-        Ok(Curve::from_rows(&rows))
-    }
-}
-
-/// Summary and figures from whatever runs under `out` have finished.
-pub fn gather(out: &Path) -> Result<(), Error> {
-    let mut runs: Vec<RunSummary> = Vec::new();
-    let mut curves: Vec<(String, Curve)> = Vec::new();
-    let mut unfinished = Vec::new();
-    for (algo, seed, dir) in run_folders(out) {
-        if !dir.join(run::SUMMARY).exists() {
-            unfinished.push(format!("{algo} seed {seed}"));
-            continue;
-        }
-        let s = run::read_summary(&dir)?;
-        let curve = load_curve(&dir)?;
-        let greedy = s["greedy_success"].as_f64().unwrap_or(f64::NAN);
-        runs.push(
-            RunSummary::from_curve(&curve, greedy)
-                .map_err(|e| Error::Input(format!("{}: {e}", dir.display())))?,
-        );
-        curves.push((algo, curve));
-    }
-    if runs.is_empty() {
-        return Err(Error::Input(format!(
-            "{} holds no finished run (looked for <algo>/seed<k>/summary.json)",
-            out.display()
-        )));
-    }
-    let experiments: Vec<&str> = runs.iter().map(|r| r.experiment.as_str()).collect();
-    if experiments.iter().any(|e| *e != experiments[0]) {
-        return Err(Error::Input(format!(
-            "{} mixes experiments; gather one experiment per folder",
-            out.display()
-        )));
-    }
-    let algos = summary::summarise(&runs);
-    // The command that made the runs, without its folder, so that a copy gathered elsewhere
-    // writes the same files.
-    let command = match Request::load(out) {
-        Ok(r) => format!(
-            "maddpg-e compare --experiment {} --episodes {} --seeds {} --algos {} --preset {}{}",
-            r.experiment,
-            r.episodes,
-            r.seeds
-                .iter()
-                .map(|s| s.to_string())
-                .collect::<Vec<_>>()
-                .join(","),
-            r.algos.join(","),
-            r.preset,
-            if r.config == request_base(&r)? {
-                String::new()
-            } else {
-                " --config DIR/config.json".into()
-            },
-        ),
-        Err(_) => "maddpg-e compare --gather DIR".into(),
-    };
-    let summary_csv = summary::summary_csv(&algos);
-    run::write_atomic(out, "summary.csv", summary_csv.as_bytes())?;
-    run::write_atomic(out, "runs.csv", summary::runs_csv(&runs).as_bytes())?;
-    run::write_atomic(
+/// `maddpg-e compare`.
+pub fn run(args: CompareArgs) -> Result<i32, Error> {
+    let CompareArgs {
+        experiment,
+        seeds,
+        algos,
         out,
-        "summary.md",
-        summary::summary_md(&algos, &runs, &command).as_bytes(),
-    )?;
-    let series: Vec<Series> = ALL_ALGOS
-        .iter()
-        .filter(|a| curves.iter().any(|(x, _)| x == *a))
-        .map(|a| Series {
-            algorithm: a,
-            curves: curves
-                .iter()
-                .filter(|(x, _)| x == a)
-                .map(|(_, c)| c)
-                .collect(),
-        })
-        .collect();
-    let reference =
-        maddpg_e::experiments::reference::reference_json(experiments[0], &command, &series);
-    run::write_atomic(out, "reference.json", (reference + "\n").as_bytes())?;
-    let figs = figures::write_all(out, &series, &algos, experiments[0]);
-    eprintln!(
-        "compare: {} finished runs summarised in {}/summary.md{}",
-        runs.len(),
-        out.display(),
-        if unfinished.is_empty() {
-            String::new()
-        } else {
-            format!("; not finished: {}", unfinished.join(", "))
+        jobs,
+        resume,
+        plan,
+        gather,
+        force,
+        config,
+    } = args;
+    let jobs = jobs.unwrap_or_else(|| std::thread::available_parallelism().map_or(1, |n| n.get()));
+    if jobs == 0 {
+        return Err(Error::Input(
+            "--jobs = 0: at least one run must go at a time".into(),
+        ));
+    }
+    if let Some(dir) = gather {
+        crate::gather::gather(&dir)?;
+        return Ok(0);
+    }
+    if let Some(dir) = resume {
+        let req = Request::load(&dir)?;
+        return run_local(&req, &dir, jobs, Existing::Resume);
+    }
+    let out = out.expect("clap requires --out here");
+    Start::parse(&experiment)?;
+    let cfg = config.resolve(&[format!("task.start={experiment}")])?;
+    let req = Request {
+        experiment,
+        episodes: cfg.train.episodes,
+        seeds: parse_seeds(&seeds)?,
+        algos: parse_algos(&algos)?,
+        preset: config.preset.clone(),
+        config: cfg,
+    };
+    let existing = if force {
+        Existing::Replace
+    } else {
+        Existing::Refuse
+    };
+    if plan {
+        for line in self::plan(&req, &out, existing)? {
+            println!("{line}");
         }
-    );
-    print!("{summary_csv}");
-    // The summary is written first, so a figure that cannot be drawn loses nothing.
-    figs.map(|_| ())
+        return Ok(0);
+    }
+    run_local(&req, &out, jobs, existing)
 }

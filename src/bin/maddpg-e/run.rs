@@ -160,39 +160,8 @@ pub fn train_in(
     progress: Progress,
 ) -> Result<Outcome, Error> {
     cfg.validate()?;
-    let present = run_files(dir);
-    if !present.is_empty() {
-        match existing {
-            Existing::Refuse => {
-                return Err(Error::Input(format!(
-                    "--out {} already holds a run ({}); pass --resume to continue it or --force to replace it",
-                    dir.display(),
-                    present.join(", ")
-                )))
-            }
-            Existing::Replace => {
-                for f in &present {
-                    std::fs::remove_file(dir.join(f)).map_err(|e| io(dir, f, e))?;
-                }
-            }
-            Existing::Resume => {
-                if dir.join(CONFIG).exists() {
-                    let text = std::fs::read_to_string(dir.join(CONFIG))?;
-                    let there = Config::from_json(&text).map_err(|e| {
-                        Error::Input(format!("{}: {e}", dir.join(CONFIG).display()))
-                    })?;
-                    if let Some(d) = config_diff(&there, &cfg) {
-                        return Err(Error::Input(format!(
-                            "--out {} holds a run of another config ({d}); use another --out, or --force to replace it",
-                            dir.display()
-                        )));
-                    }
-                }
-                if dir.join(SUMMARY).exists() {
-                    return Ok(Outcome::Finished(read_summary(dir)?));
-                }
-            }
-        }
+    if let Some(done) = check_existing(&cfg, dir, existing)? {
+        return Ok(done);
     }
     std::fs::create_dir_all(dir).map_err(|e| io(dir, "the folder", e))?;
     let t0 = Instant::now();
@@ -264,6 +233,46 @@ pub fn train_in(
     drop(csv);
     wait_for(&mut syncing)?;
     finish(&tr, dir, resumed_from, t0.elapsed().as_secs_f64(), &snaps).map(Outcome::Finished)
+}
+
+/// What `existing` says to do with a run already in `dir`: refuse it, remove its files, or
+/// check that it is a run of `cfg` (and return its summary if it has finished).
+fn check_existing(cfg: &Config, dir: &Path, existing: Existing) -> Result<Option<Outcome>, Error> {
+    let present = run_files(dir);
+    if !present.is_empty() {
+        match existing {
+            Existing::Refuse => {
+                return Err(Error::Input(format!(
+                    "--out {} already holds a run ({}); pass --resume to continue it or --force to replace it",
+                    dir.display(),
+                    present.join(", ")
+                )))
+            }
+            Existing::Replace => {
+                for f in &present {
+                    std::fs::remove_file(dir.join(f)).map_err(|e| io(dir, f, e))?;
+                }
+            }
+            Existing::Resume => {
+                if dir.join(CONFIG).exists() {
+                    let text = std::fs::read_to_string(dir.join(CONFIG))?;
+                    let there = Config::from_json(&text).map_err(|e| {
+                        Error::Input(format!("{}: {e}", dir.join(CONFIG).display()))
+                    })?;
+                    if let Some(d) = config_diff(&there, cfg) {
+                        return Err(Error::Input(format!(
+                            "--out {} holds a run of another config ({d}); use another --out, or --force to replace it",
+                            dir.display()
+                        )));
+                    }
+                }
+                if dir.join(SUMMARY).exists() {
+                    return Ok(Some(Outcome::Finished(read_summary(dir)?)));
+                }
+            }
+        }
+    }
+    Ok(None)
 }
 
 /// A snapshot's sync and rename running on its own thread.

@@ -1,0 +1,146 @@
+//! `compare --gather DIR`: the summary, the per-run table, the reference curves and the figures
+//! from whatever runs under DIR have finished (from `curve.csv`, or `episodes.csv` without it).
+
+use std::path::{Path, PathBuf};
+
+use maddpg_e::experiments::curve::{parse_episodes, Curve};
+use maddpg_e::experiments::figures;
+use maddpg_e::experiments::summary::{self, RunSummary, Series};
+use maddpg_e::Error;
+
+use crate::compare::{request_base, Request, ALL_ALGOS};
+use crate::run;
+
+/// The run folders under `out` (`<algo>/seed<k>`), in the paper's algorithm order, seeds ascending.
+fn run_folders(out: &Path) -> Vec<(String, u64, PathBuf)> {
+    let mut found = Vec::new();
+    for algo in ALL_ALGOS {
+        let Ok(entries) = std::fs::read_dir(out.join(algo)) else {
+            continue;
+        };
+        let mut seeds: Vec<(u64, PathBuf)> = entries
+            .filter_map(|e| e.ok())
+            .filter_map(|e| {
+                let name = e.file_name().to_string_lossy().to_string();
+                name.strip_prefix("seed")?
+                    .parse::<u64>()
+                    .ok()
+                    .map(|s| (s, e.path()))
+            })
+            .collect();
+        seeds.sort();
+        found.extend(seeds.into_iter().map(|(s, p)| (algo.to_string(), s, p)));
+    }
+    found
+}
+
+/// A finished run's curve: `curve.csv`, or rebuilt from `episodes.csv` when it is missing.
+fn load_curve(dir: &Path) -> Result<Curve, Error> {
+    let at = |f: &str| dir.join(f);
+    let read = |p: PathBuf| {
+        std::fs::read_to_string(&p)
+            .map_err(|e| Error::Input(format!("cannot read {}: {e}", p.display())))
+    };
+    if at(run::CURVE).exists() {
+        Curve::parse(&read(at(run::CURVE))?)
+            .map_err(|e| Error::Input(format!("{}: {e}", dir.display())))
+    } else {
+        let rows = parse_episodes(&read(at(run::EPISODES))?)
+            .map_err(|e| Error::Input(format!("{}: {e}", dir.display())))?;
+        Ok(Curve::from_rows(&rows))
+    }
+}
+
+/// Summary and figures from whatever runs under `out` have finished.
+pub fn gather(out: &Path) -> Result<(), Error> {
+    let mut runs: Vec<RunSummary> = Vec::new();
+    let mut curves: Vec<(String, Curve)> = Vec::new();
+    let mut unfinished = Vec::new();
+    for (algo, seed, dir) in run_folders(out) {
+        if !dir.join(run::SUMMARY).exists() {
+            unfinished.push(format!("{algo} seed {seed}"));
+            continue;
+        }
+        let s = run::read_summary(&dir)?;
+        let curve = load_curve(&dir)?;
+        let greedy = s["greedy_success"].as_f64().unwrap_or(f64::NAN);
+        runs.push(
+            RunSummary::from_curve(&curve, greedy)
+                .map_err(|e| Error::Input(format!("{}: {e}", dir.display())))?,
+        );
+        curves.push((algo, curve));
+    }
+    if runs.is_empty() {
+        return Err(Error::Input(format!(
+            "{} holds no finished run (looked for <algo>/seed<k>/summary.json)",
+            out.display()
+        )));
+    }
+    let experiments: Vec<&str> = runs.iter().map(|r| r.experiment.as_str()).collect();
+    if experiments.iter().any(|e| *e != experiments[0]) {
+        return Err(Error::Input(format!(
+            "{} mixes experiments; gather one experiment per folder",
+            out.display()
+        )));
+    }
+    let algos = summary::summarise(&runs);
+    // The command that made the runs, without its folder, so that a copy gathered elsewhere
+    // writes the same files.
+    let command = match Request::load(out) {
+        Ok(r) => format!(
+            "maddpg-e compare --experiment {} --episodes {} --seeds {} --algos {} --preset {}{}",
+            r.experiment,
+            r.episodes,
+            r.seeds
+                .iter()
+                .map(|s| s.to_string())
+                .collect::<Vec<_>>()
+                .join(","),
+            r.algos.join(","),
+            r.preset,
+            if r.config == request_base(&r)? {
+                String::new()
+            } else {
+                " --config DIR/config.json".into()
+            },
+        ),
+        Err(_) => "maddpg-e compare --gather DIR".into(),
+    };
+    let summary_csv = summary::summary_csv(&algos);
+    run::write_atomic(out, "summary.csv", summary_csv.as_bytes())?;
+    run::write_atomic(out, "runs.csv", summary::runs_csv(&runs).as_bytes())?;
+    run::write_atomic(
+        out,
+        "summary.md",
+        summary::summary_md(&algos, &runs, &command).as_bytes(),
+    )?;
+    let series: Vec<Series> = ALL_ALGOS
+        .iter()
+        .filter(|a| curves.iter().any(|(x, _)| x == *a))
+        .map(|a| Series {
+            algorithm: a,
+            curves: curves
+                .iter()
+                .filter(|(x, _)| x == a)
+                .map(|(_, c)| c)
+                .collect(),
+        })
+        .collect();
+    let reference =
+        maddpg_e::experiments::reference::reference_json(experiments[0], &command, &series);
+    run::write_atomic(out, "reference.json", (reference + "\n").as_bytes())?;
+    let figs = figures::write_all(out, &series, &algos, experiments[0]);
+    eprintln!(
+        "compare: {} finished runs summarised in {}/summary.md{}",
+        runs.len(),
+        out.display(),
+        if unfinished.is_empty() {
+            String::new()
+        } else {
+            format!("; not finished: {}", unfinished.join(", "))
+        }
+    );
+    print!("{summary_csv}");
+    // The summary is written first, so a figure that cannot be drawn loses nothing.
+    figs.map(|_| ())
+}

@@ -15,14 +15,15 @@ pub mod learn;
 pub mod rng;
 pub mod web;
 
-// Each module also at the crate's root, where every path in the docs, tests and CLI names it.
-pub use env::{emotion, evaluate, obs, rollout, scenario, scripted, world};
+// Each module also at the crate's root, for users (docs, tests and the CLI name them so);
+// code inside the crate imports by layer (`crate::env::obs`), so its paths show the layers.
+pub use env::{emotion, evaluate, frame, obs, rollout, scenario, scripted, target, world};
 pub use learn::{
     adam, checkpoint, fastmlp, icm, maddpg, metrics, nets, prey, replay, snapshot, trainer,
 };
+pub use web::schema;
 #[cfg(target_arch = "wasm32")]
 pub use web::wasm;
-pub use web::{frame, schema};
 
 pub use config::Config;
 pub use error::{Error, Result};

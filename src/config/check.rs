@@ -91,13 +91,8 @@ impl Config {
         w.chaser.check(c, "world.chaser");
         w.target.check(c, "world.target");
         c.range("world.obstacle_radius", w.obstacle_radius, 0.0, 0.5, true);
-        c.count("world.chasers", w.chasers, 2, crate::world::MAX_CHASERS);
-        c.count(
-            "world.obstacles",
-            w.obstacles,
-            0,
-            crate::world::MAX_OBSTACLES,
-        );
+        c.count("world.chasers", w.chasers, 2, super::MAX_CHASERS);
+        c.count("world.obstacles", w.obstacles, 0, super::MAX_OBSTACLES);
         c.require(
             self.task.start == Start::Random || (w.chasers == 3 && w.obstacles == 2),
             format!(

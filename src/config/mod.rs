@@ -43,7 +43,10 @@ pub use task::{
     TargetBehaviour, TaskConfig,
 };
 pub use train::{Algorithm, DemoPolicy, Engine, IcmConfig, TrainConfig};
-pub use world::{BodySpec, Dynamics, MpeConfig, WorldConfig};
+pub use world::{
+    BodySpec, Dynamics, MpeConfig, Team, WorldConfig, MAX_CHASERS, MAX_ENTITIES, MAX_MOVERS,
+    MAX_OBSTACLES,
+};
 
 use crate::error::{from_json_with_path, Error, Result};
 use check::Check;
@@ -52,8 +55,8 @@ use patch::merge;
 impl Config {
     /// The world's counts and the observation's layout (`task.obs_catcher`): what every array
     /// sized by the observation is made for.
-    pub fn team(&self) -> crate::world::Team {
-        crate::world::Team {
+    pub fn team(&self) -> Team {
+        Team {
             obs_catcher: self.task.obs_catcher,
             ..self.world.counts()
         }

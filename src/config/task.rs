@@ -31,7 +31,7 @@ pub enum TargetBehaviour {
     Static,
     /// Its action is given by the caller.
     External,
-    /// A DDPG prey trained beside the chasers on MPE's good-agent reward ([`crate::prey`]).
+    /// A DDPG prey trained beside the chasers on MPE's good-agent reward ([`crate::learn::prey`]).
     Learned,
 }
 

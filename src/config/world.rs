@@ -72,9 +72,9 @@ pub struct WorldConfig {
     pub target: BodySpec,
     /// Obstacle radius; MPE simple_tag's landmarks, 0.2.
     pub obstacle_radius: f64,
-    /// Number of chasers, 2 to 8 ([`crate::world::MAX_CHASERS`]); the paper's 3 (Table 3).
+    /// Number of chasers, 2 to 8 ([`MAX_CHASERS`]); the paper's 3 (Table 3).
     pub chasers: usize,
-    /// Number of obstacles, 0 to 8 ([`crate::world::MAX_OBSTACLES`]); the paper's 2 (Table 3).
+    /// Number of obstacles, 0 to 8 ([`MAX_OBSTACLES`]); the paper's 2 (Table 3).
     /// Other counts than the paper's 3 and 2 need `task.start = "random"`: Table 3 places
     /// exactly those.
     pub obstacles: usize,
@@ -86,8 +86,8 @@ impl WorldConfig {
     /// How many of each body, without the observation's layout (`obs_catcher` is false): for
     /// what the bodies alone size (frames, the target's observation, the start's placing).
     /// Anything sized by a chaser's observation takes [`Config::team`].
-    pub fn counts(&self) -> crate::world::Team {
-        crate::world::Team {
+    pub fn counts(&self) -> Team {
+        Team {
             chasers: self.chasers,
             obstacles: self.obstacles,
             obs_catcher: false,
@@ -120,5 +120,52 @@ impl Default for WorldConfig {
             obstacles: 2,
             mpe: MpeConfig::default(),
         }
+    }
+}
+
+/// The most chasers a world holds (`world.chasers`, 2 to 8; the paper's 3).
+pub const MAX_CHASERS: usize = 8;
+/// The most obstacles a world holds (`world.obstacles`, 0 to 8; the paper's 2).
+pub const MAX_OBSTACLES: usize = 8;
+/// The most movers: chasers plus the target.
+pub const MAX_MOVERS: usize = MAX_CHASERS + 1;
+/// The most entities: movers, then obstacles.
+pub const MAX_ENTITIES: usize = MAX_MOVERS + MAX_OBSTACLES;
+
+/// How many of each body a world holds (`world.chasers`, `world.obstacles`). Entities are
+/// indexed chasers `0..chasers`, target `chasers`, obstacles after it, as MPE2 orders them.
+/// With them it fixes the observation's layout ([`crate::env::obs::obs_fields`]), and so it also
+/// says whether that layout ends in the catcher flag (`task.obs_catcher`, set by
+/// [`crate::config::Config::team`]; false from the world alone).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Team {
+    pub chasers: usize,
+    pub obstacles: usize,
+    pub obs_catcher: bool,
+}
+
+impl Default for Team {
+    /// The paper's world: 3 chasers, 2 obstacles.
+    fn default() -> Self {
+        Team {
+            chasers: 3,
+            obstacles: 2,
+            obs_catcher: false,
+        }
+    }
+}
+
+impl Team {
+    /// Index of the target among the movers.
+    pub fn target(&self) -> usize {
+        self.chasers
+    }
+    /// Chasers plus the target.
+    pub fn movers(&self) -> usize {
+        self.chasers + 1
+    }
+    /// Every entity: movers, then obstacles.
+    pub fn entities(&self) -> usize {
+        self.movers() + self.obstacles
     }
 }

@@ -15,11 +15,11 @@
 //! ```
 
 use crate::config::{Config, TargetBehaviour};
+use crate::env::frame::push_frame;
+use crate::env::obs::{obs_dim, observe};
+use crate::env::scenario::{RewardParts, Scenario};
 use crate::error::{Error, Result};
-use crate::frame::push_frame;
-use crate::obs::{obs_dim, observe};
 use crate::rng::Rng;
-use crate::scenario::{RewardParts, Scenario};
 
 /// The distance to the target within which a chaser counts as taking part in a catch.
 pub const TEAM_RADIUS: f64 = 0.3;

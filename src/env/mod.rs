@@ -4,6 +4,7 @@
 
 pub mod emotion;
 pub mod evaluate;
+pub mod frame;
 pub mod obs;
 pub mod rollout;
 pub mod scenario;

@@ -37,8 +37,8 @@
 
 use serde::Serialize;
 
-use crate::scenario::Scenario;
-use crate::world::Team;
+use crate::env::scenario::Scenario;
+use crate::env::world::Team;
 
 /// One named slice of an observation.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]

@@ -18,9 +18,9 @@ use glam::DVec2;
 use serde::{Deserialize, Serialize};
 
 use crate::config::{Config, Criterion, Dynamics, TargetBehaviour};
+use crate::env::scenario::Scenario;
 use crate::error::{from_json_with_path, Error, Result};
 use crate::rng::Rng;
-use crate::scenario::Scenario;
 /// A script plays the paper's world: 3 chasers, the target, 2 obstacles (the golden tests
 /// against MPE2 use it).
 const N_CHASERS: usize = 3;

@@ -26,9 +26,9 @@
 use glam::DVec2;
 
 use crate::config::{ChaserAction, Config, Criterion, Dynamics, Start, TargetBehaviour};
-use crate::emotion::EpisodeCounts;
+use crate::env::emotion::EpisodeCounts;
+use crate::env::world::{wrap_angle, World, MAX_CHASERS, MAX_MOVERS};
 use crate::rng::Rng;
-use crate::world::{wrap_angle, World, MAX_CHASERS, MAX_MOVERS};
 
 /// Where every body starts: the chasers, the target and the obstacles.
 #[derive(Clone, Debug, PartialEq)]

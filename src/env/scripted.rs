@@ -38,8 +38,8 @@
 
 use glam::DVec2;
 
+use crate::env::scenario::Scenario;
 use crate::error::{Error, Result};
-use crate::scenario::Scenario;
 
 /// The ring's radius while the chasers take their stations: inside the evading target's
 /// clearance (0.4) at every heading, since a ring of radius R passes a heading through its

@@ -7,8 +7,8 @@ use glam::DVec2;
 
 use super::scenario::{Scenario, EVADE_HEADINGS};
 use crate::config::{Dynamics, TargetBehaviour};
+use crate::env::world::wrap_angle;
 use crate::rng::Rng;
-use crate::world::wrap_angle;
 
 impl Scenario {
     /// The scripted target's action for this step.

@@ -29,52 +29,9 @@ use glam::DVec2;
 
 use crate::config::{BodySpec, Dynamics, WorldConfig};
 
-/// The most chasers a world holds (`world.chasers`, 2 to 8; the paper's 3).
-pub const MAX_CHASERS: usize = 8;
-/// The most obstacles a world holds (`world.obstacles`, 0 to 8; the paper's 2).
-pub const MAX_OBSTACLES: usize = 8;
-/// The most movers: chasers plus the target.
-pub const MAX_MOVERS: usize = MAX_CHASERS + 1;
-/// The most entities: movers, then obstacles.
-pub const MAX_ENTITIES: usize = MAX_MOVERS + MAX_OBSTACLES;
-
-/// How many of each body a world holds (`world.chasers`, `world.obstacles`). Entities are
-/// indexed chasers `0..chasers`, target `chasers`, obstacles after it, as MPE2 orders them.
-/// With them it fixes the observation's layout ([`crate::obs::obs_fields`]), and so it also
-/// says whether that layout ends in the catcher flag (`task.obs_catcher`, set by
-/// [`crate::config::Config::team`]; false from the world alone).
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub struct Team {
-    pub chasers: usize,
-    pub obstacles: usize,
-    pub obs_catcher: bool,
-}
-
-impl Default for Team {
-    /// The paper's world: 3 chasers, 2 obstacles.
-    fn default() -> Self {
-        Team {
-            chasers: 3,
-            obstacles: 2,
-            obs_catcher: false,
-        }
-    }
-}
-
-impl Team {
-    /// Index of the target among the movers.
-    pub fn target(&self) -> usize {
-        self.chasers
-    }
-    /// Chasers plus the target.
-    pub fn movers(&self) -> usize {
-        self.chasers + 1
-    }
-    /// Every entity: movers, then obstacles.
-    pub fn entities(&self) -> usize {
-        self.movers() + self.obstacles
-    }
-}
+// The counts every array is sized by are the config's (so that `config` imports nothing of
+// `env`); the world's paths name them as before.
+pub use crate::config::{Team, MAX_CHASERS, MAX_ENTITIES, MAX_MOVERS, MAX_OBSTACLES};
 
 /// The state of one moving disc. In `paper` dynamics `heading` and `speed` are the state and
 /// `vel` is derived; in `mpe` dynamics `vel` is the state and the other two are derived.

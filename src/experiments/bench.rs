@@ -27,15 +27,15 @@
 use serde_json::{json, Value};
 
 use crate::config::{Config, Start};
+use crate::env::obs::{obs_dim, observe};
+use crate::env::scenario::Scenario;
+use crate::env::world::Team;
 use crate::error::Result;
-use crate::icm::Icm;
-use crate::maddpg::Maddpg;
-use crate::obs::{obs_dim, observe};
-use crate::replay::{Replay, Transition};
+use crate::learn::icm::Icm;
+use crate::learn::maddpg::Maddpg;
+use crate::learn::replay::{Replay, Transition};
+use crate::learn::trainer::Trainer;
 use crate::rng::Rng;
-use crate::scenario::Scenario;
-use crate::trainer::Trainer;
-use crate::world::Team;
 
 /// The keys every benchmark file holds.
 pub const KEYS: [&str; 8] = [
@@ -178,7 +178,7 @@ pub fn scaling(clock: &dyn Fn() -> f64, scale: f64, chasers: &[usize]) -> Result
             time_learners(&cfg, 50.0 * scale, 10_000.0 * scale, &mut rng, clock)?;
         out.push(json!({
             "chasers": n,
-            "obs_dim": crate::obs::obs_dim(team),
+            "obs_dim": crate::env::obs::obs_dim(team),
             "env_steps_per_s": steps as f64 / secs.max(1e-9),
             "update_rounds_per_s": rounds,
             "act_us": act_us,

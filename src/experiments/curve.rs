@@ -20,7 +20,9 @@
 //! ```
 
 use crate::error::{Error, Result};
-use crate::metrics::{column, ALGORITHM_CODES, COLUMNS_V1, EXPERIMENT_CODES, METRIC_COLUMNS};
+use crate::learn::metrics::{
+    column, ALGORITHM_CODES, COLUMNS_V1, EXPERIMENT_CODES, METRIC_COLUMNS,
+};
 
 /// Episodes per block.
 pub const BLOCK: usize = 100;
@@ -65,7 +67,7 @@ fn nan_mean(xs: impl Iterator<Item = f64>) -> f64 {
 }
 
 impl Curve {
-    /// The curve of numeric metric rows ([`crate::metrics::MetricRow::numeric`]), in episode order.
+    /// The curve of numeric metric rows ([`crate::learn::metrics::MetricRow::numeric`]), in episode order.
     pub fn from_rows(rows: &[[f64; NCOL]]) -> Curve {
         let blocks = rows
             .chunks(BLOCK)
@@ -182,7 +184,7 @@ fn known_columns(head: Option<&str>, header_of: impl Fn(usize) -> String) -> Opt
         .find(|&n| head == Some(header_of(n).as_str()))
 }
 
-/// Reads `episodes.csv` text into numeric rows (as [`crate::metrics::MetricRow::numeric`]).
+/// Reads `episodes.csv` text into numeric rows (as [`crate::learn::metrics::MetricRow::numeric`]).
 pub fn parse_episodes(text: &str) -> Result<Vec<[f64; NCOL]>> {
     let mut lines = text.lines();
     let ncol = known_columns(lines.next(), |n| METRIC_COLUMNS[..n].join(",")).ok_or_else(|| {

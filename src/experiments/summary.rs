@@ -93,8 +93,14 @@ impl RunSummary {
             })
             .collect();
         Ok(RunSummary {
-            algorithm: name(&crate::metrics::ALGORITHM_CODES, first.get("algorithm")),
-            experiment: name(&crate::metrics::EXPERIMENT_CODES, first.get("experiment")),
+            algorithm: name(
+                &crate::learn::metrics::ALGORITHM_CODES,
+                first.get("algorithm"),
+            ),
+            experiment: name(
+                &crate::learn::metrics::EXPERIMENT_CODES,
+                first.get("experiment"),
+            ),
             seed: first.get("seed") as u64,
             episodes: curve.episodes(),
             avg_reward: weighted(b, "return_total"),

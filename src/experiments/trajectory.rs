@@ -1,6 +1,6 @@
 //! One greedy episode drawn as the paper's Figures 4 and 8 draw theirs: the arena, the two
 //! obstacles, and each chaser's and the target's path from its start (a ring) to where it stood
-//! when the episode ended (a disc of its radius), from the frames of [`crate::evaluate`]
+//! when the episode ended (a disc of its radius), from the frames of [`crate::env::evaluate`]
 //! (`maddpg-e eval --figure`), and the same steps as a table (`FIGURE.csv`: every mover's
 //! position, heading and speed, each chaser's distance to the target, the masks) to read how
 //! a chaser came in. Native only, like the other figures.
@@ -11,9 +11,9 @@ use plotters::coord::Shift;
 use plotters::prelude::*;
 
 use super::figures::{font, plot_err};
+use crate::env::frame::{entity_kinds, entity_offset, frame_len, header_offset, FRAME_HEADER};
+use crate::env::world::Team;
 use crate::error::{Error, Result};
-use crate::frame::{entity_kinds, entity_offset, frame_len, header_offset, FRAME_HEADER};
-use crate::world::Team;
 
 /// Chasers in three colours that are not the algorithms' (the figure shows one team).
 const CHASERS: [RGBColor; 3] = [
@@ -113,7 +113,7 @@ fn draw<DB: DrawingBackend>(
 }
 
 /// Writes `base.svg` of the episode in `frames` (one episode's frames, start
-/// included, as [`crate::evaluate::Evaluation::frames`] holds them, of a world of `team`);
+/// included, as [`crate::env::evaluate::Evaluation::frames`] holds them, of a world of `team`);
 /// returns the files.
 pub fn write(
     frames: &[f32],

@@ -11,9 +11,9 @@ use candle_core::{Device, Tensor, Var};
 use safetensors::SafeTensors;
 
 use crate::config::Config;
+use crate::env::obs::obs_dim;
 use crate::error::{Error, Result};
-use crate::obs::obs_dim;
-use crate::replay::ACT_DIM;
+use crate::learn::replay::ACT_DIM;
 
 /// The metadata's format tag.
 pub const FORMAT: &str = "maddpg-e-checkpoint/1";

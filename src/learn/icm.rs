@@ -7,23 +7,23 @@
 //!
 //! The bonus is computed at every environment step, where candle's cost per operation, not the
 //! arithmetic, sets the pace. With the fast engine (`train.engine = fast`) it runs on
-//! [`crate::fastmlp`]'s one-row passes over a copy of the parameters read once after each change
+//! [`crate::learn::fastmlp`]'s one-row passes over a copy of the parameters read once after each change
 //! (tests/icm.rs checks that both agree); so does the update, whose candle graph at batch 1024
 //! made MADDPG-ICM runs 3-4x longer than MADDPG's.
 
 use candle_core::{Device, Tensor, Var, D};
 use candle_nn::{VarBuilder, VarMap};
 
-use crate::adam::Adam;
+use crate::learn::adam::Adam;
 
 use crate::config::IcmConfig;
+use crate::env::obs::obs_dim;
+use crate::env::world::Team;
 use crate::error::Result;
-use crate::fastmlp::Layers;
-use crate::nets::{clip_grad_norm, init_mlp, sorted_vars, BatchedMlp};
-use crate::obs::obs_dim;
-use crate::replay::{Batch, ACT_DIM};
+use crate::learn::fastmlp::Layers;
+use crate::learn::nets::{clip_grad_norm, init_mlp, sorted_vars, BatchedMlp};
+use crate::learn::replay::{Batch, ACT_DIM};
 use crate::rng::Rng;
-use crate::world::Team;
 
 mod fast;
 
@@ -45,7 +45,7 @@ pub struct Icm {
     /// The encoder's and the forward model's parameters for the fast bonus; `None` after a change.
     cache: std::cell::RefCell<Option<[Layers; 2]>>,
     /// The fast bonus's buffers, kept between calls (it runs at every environment step).
-    scratch: std::cell::RefCell<crate::fastmlp::Scratch>,
+    scratch: std::cell::RefCell<crate::learn::fastmlp::Scratch>,
 }
 
 impl Icm {

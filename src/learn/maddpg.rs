@@ -8,25 +8,25 @@
 //! 2. actor (eq. 7): loss `-mean Q_i(o, a_1..mu_i(o_i)..a_N) + 1e-3 mean(pre-tanh^2)`;
 //! 3. eq. 9: soft target updates with tau.
 //!
-//! Adam is [`crate::adam::Adam`] (candle's `AdamW` arithmetic with no weight decay); gradients are clipped
+//! Adam is [`crate::learn::adam::Adam`] (candle's `AdamW` arithmetic with no weight decay); gradients are clipped
 //! to norm 0.5 per variable and chaser, as in openai/maddpg. All three chasers' networks live in
 //! one batched tensor per layer, so each step above is a few tensor operations for all of them.
 
 use candle_core::{Device, Tensor, Var, D};
 use candle_nn::VarMap;
 
-use crate::adam::Adam;
+use crate::learn::adam::Adam;
 
 use crate::config::{Engine, TrainConfig};
+use crate::env::obs::obs_dim;
+use crate::env::world::Team;
 use crate::error::Result;
-use crate::fastmlp::{forward, Layers, Scratch, View};
-use crate::nets::{
+use crate::learn::fastmlp::{forward, Layers, Scratch, View};
+use crate::learn::nets::{
     clip_grad_norm, copy_vars, init_mlp, mlp_in, soft_update, sorted_vars, BatchedMlp,
 };
-use crate::obs::obs_dim;
-use crate::replay::{Batch, ACT_DIM};
+use crate::learn::replay::{Batch, ACT_DIM};
 use crate::rng::Rng;
-use crate::world::Team;
 
 mod fast;
 

@@ -37,16 +37,16 @@
 use candle_core::{Device, Tensor, Var};
 use candle_nn::VarMap;
 
-use crate::adam::Adam;
 use crate::config::TrainConfig;
+use crate::env::scenario::Scenario;
+use crate::env::world::Team;
 use crate::error::{Error, Result};
-use crate::nets::{
+use crate::learn::adam::Adam;
+use crate::learn::nets::{
     clip_grad_norm, copy_vars, init_mlp, mlp_in, soft_update, sorted_vars, BatchedMlp,
 };
-use crate::replay::{Replay, Transition, ACT_DIM};
+use crate::learn::replay::{Replay, Transition, ACT_DIM};
 use crate::rng::Rng;
-use crate::scenario::Scenario;
-use crate::world::Team;
 
 /// Length of the prey's observation: `5 + 2 m + 2 n` (15 in the paper's world).
 pub fn prey_obs_dim(team: Team) -> usize {

@@ -1,7 +1,7 @@
 //! The replay buffer: one flat `f32` ring of joint transitions, sampled with the trainer's RNG.
 //!
 //! A record is `obs [N * OBS] | act [N * 2] | rew [N] | next_obs [N * OBS] | terminated [1]`
-//! for `N` chasers with observations of `OBS` floats ([`crate::obs::obs_dim`]); `terminated` is
+//! for `N` chasers with observations of `OBS` floats ([`crate::env::obs::obs_dim`]); `terminated` is
 //! 1.0 or 0.0 (truncation is not stored: it does not mask the bootstrap). A buffer made
 //! [`Replay::with_labels`] appends `label [N * 2]` to every record: the script's action for the
 //! record's state (`train.dagger`), which the actors imitate.
@@ -20,10 +20,10 @@
 //! assert_eq!(b.rew, vec![1.0; 12]);
 //! ```
 
+use crate::env::obs::obs_dim;
+use crate::env::world::Team;
 use crate::error::{Error, Result};
-use crate::obs::obs_dim;
 use crate::rng::Rng;
-use crate::world::Team;
 
 /// Floats of one chaser's action.
 pub const ACT_DIM: usize = 2;

@@ -1,12 +1,12 @@
 //! Snapshots: the whole state of a training run between two episodes, so that a run stopped at
 //! any point continues from its last snapshot and gives the same `episodes.csv` byte for byte.
 //!
-//! A snapshot is a safetensors file (the format of [`crate::checkpoint`]): every network and
+//! A snapshot is a safetensors file (the format of [`crate::learn::checkpoint`]): every network and
 //! target network by its checkpoint name, Adam's moments (`opt.<actor|critic|icm>.<k>`), the
 //! replay buffer's records as one `[len, record]` tensor (`replay`; a learned target's as `prey.replay`), and in the metadata the
 //! config and a [`State`] as JSON (episode, steps, update rounds, the RNG's position, the emotion
 //! module's H, m and C, the optimizers' step counts). Nothing of a running episode is saved:
-//! [`crate::trainer::Trainer`] snapshots only between episodes.
+//! [`crate::learn::trainer::Trainer`] snapshots only between episodes.
 //!
 //! ```
 //! use maddpg_e::config::Config;
@@ -34,7 +34,7 @@ use safetensors::{Dtype, SafeTensors, View};
 use serde::{Deserialize, Serialize};
 
 use crate::config::Config;
-use crate::emotion::EmotionState;
+use crate::env::emotion::EmotionState;
 use crate::error::{Error, Result};
 use crate::rng::RngState;
 
@@ -228,7 +228,7 @@ pub fn write_unsynced(p: &Parts, path: &std::path::Path) -> Result<Unsynced> {
 /// Reads a snapshot, checking its format; the tensors are checked against a model when they
 /// are copied into it.
 pub fn from_bytes(bytes: &[u8]) -> Result<Snapshot> {
-    let m = crate::checkpoint::read_metadata(bytes, FORMAT, "snapshot")?;
+    let m = crate::learn::checkpoint::read_metadata(bytes, FORMAT, "snapshot")?;
     let get = |k: &str| {
         m.get(k).ok_or_else(|| {
             Error::Checkpoint(format!("metadata lacks `{k}`: not a maddpg-e snapshot"))

@@ -21,17 +21,17 @@
 //! ```
 
 use crate::config::{Algorithm, Config, Engine, TargetBehaviour, Timing};
-use crate::emotion::Emotion;
+use crate::env::emotion::Emotion;
+use crate::env::frame::push_frame;
+use crate::env::obs::{obs_dim, observe};
+use crate::env::scenario::Scenario;
 use crate::error::Result;
-use crate::frame::push_frame;
-use crate::icm::Icm;
-use crate::maddpg::{action_pairs, Losses, Maddpg};
-use crate::metrics::MetricRow;
-use crate::obs::{obs_dim, observe};
-use crate::prey::{observe_prey, prey_obs_dim, prey_reward, Prey};
-use crate::replay::Replay;
+use crate::learn::icm::Icm;
+use crate::learn::maddpg::{action_pairs, Losses, Maddpg};
+use crate::learn::metrics::MetricRow;
+use crate::learn::prey::{observe_prey, prey_obs_dim, prey_reward, Prey};
+use crate::learn::replay::Replay;
 use crate::rng::Rng;
-use crate::scenario::Scenario;
 
 mod explore;
 mod restore;
@@ -65,7 +65,7 @@ struct EpisodeSums {
     sigma: f64,
 }
 
-pub use crate::evaluate::Evaluation;
+pub use crate::env::evaluate::Evaluation;
 
 /// Everything a training run owns.
 pub struct Trainer {
@@ -91,7 +91,7 @@ pub struct Trainer {
     updates: usize,
     rows: Vec<MetricRow>,
     /// The last step's outcome, for frames (masks of searched and colliding chasers).
-    last: Option<crate::scenario::StepOutcome>,
+    last: Option<crate::env::scenario::StepOutcome>,
     /// Config changes waiting for the next episode to start.
     pending_cfg: Option<Config>,
     /// The last episode has finished and the next has not started: the one point at which a
@@ -408,12 +408,19 @@ impl Trainer {
             }
             None => Ok(None),
         };
-        crate::evaluate::evaluate_against(&self.cfg, episodes, seed, with_frames, chasers, target)
+        crate::env::evaluate::evaluate_against(
+            &self.cfg,
+            episodes,
+            seed,
+            with_frames,
+            chasers,
+            target,
+        )
     }
 
     /// The running training episode's current state as one frame (the page's watch mode).
     pub fn frame(&self) -> Vec<f32> {
-        let mut f = Vec::with_capacity(crate::frame::frame_len(self.cfg.team()));
+        let mut f = Vec::with_capacity(crate::env::frame::frame_len(self.cfg.team()));
         push_frame(&self.sc, self.episode + 1, self.last.as_ref(), &mut f);
         f
     }

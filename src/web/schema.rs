@@ -17,9 +17,9 @@
 use serde_json::json;
 
 use crate::config::{Config, PRESETS};
-use crate::frame::{entity_kinds, frame_len, ENTITY_FIELDS, FRAME_HEADER};
-use crate::metrics::{ALGORITHM_CODES, EXPERIMENT_CODES, METRIC_COLUMNS};
-use crate::obs::{obs_dim, obs_fields};
+use crate::env::frame::{entity_kinds, frame_len, ENTITY_FIELDS, FRAME_HEADER};
+use crate::env::obs::{obs_dim, obs_fields};
+use crate::learn::metrics::{ALGORITHM_CODES, EXPERIMENT_CODES, METRIC_COLUMNS};
 
 /// The live emotion preview's fields (play mode), in order.
 pub const EMOTION_TERMS: [&str; 9] = [
@@ -54,8 +54,8 @@ pub fn schema_json_for(cfg: &Config) -> String {
         "presets": presets,
         "emotion_terms": EMOTION_TERMS,
         "sandbox": {
-            "inputs": crate::emotion::SANDBOX_INPUTS,
-            "outputs": crate::emotion::SANDBOX_OUTPUTS,
+            "inputs": crate::env::emotion::SANDBOX_INPUTS,
+            "outputs": crate::env::emotion::SANDBOX_OUTPUTS,
         },
         "frame": {
             "len": frame_len(team),
@@ -68,8 +68,8 @@ pub fn schema_json_for(cfg: &Config) -> String {
             "chasers": team.chasers,
             "obstacles": team.obstacles,
             "target": team.target(),
-            "max_chasers": crate::world::MAX_CHASERS,
-            "max_obstacles": crate::world::MAX_OBSTACLES,
+            "max_chasers": crate::env::world::MAX_CHASERS,
+            "max_obstacles": crate::env::world::MAX_OBSTACLES,
         },
     })
     .to_string()

@@ -9,13 +9,13 @@ use wasm_bindgen::prelude::*;
 use wasm_bindgen::JsCast;
 
 use crate::config::{Config, TargetBehaviour};
-use crate::emotion::Emotion;
-use crate::frame::push_frame;
-use crate::metrics::METRIC_COLUMNS;
-use crate::obs::{obs_dim, observe};
+use crate::env::emotion::Emotion;
+use crate::env::frame::push_frame;
+use crate::env::obs::{obs_dim, observe};
+use crate::env::scenario::Scenario;
+use crate::learn::metrics::METRIC_COLUMNS;
+use crate::learn::trainer::Trainer;
 use crate::rng::Rng;
-use crate::scenario::Scenario;
-use crate::trainer::Trainer;
 
 fn js(e: crate::Error) -> JsError {
     JsError::new(&e.to_string())
@@ -24,7 +24,7 @@ fn js(e: crate::Error) -> JsError {
 /// Every shared array layout and both presets, as JSON (see `schema.rs`).
 #[wasm_bindgen]
 pub fn schema() -> String {
-    crate::schema::schema_json()
+    crate::web::schema::schema_json()
 }
 
 /// The full config of a preset with `overrides_json` (any subset of fields) merged over it.
@@ -61,12 +61,12 @@ pub fn bench_json(scale: f64) -> Result<String, JsError> {
 }
 
 /// The emotion sandbox: eqs. 10-14 over a hand-made sequence of episodes (see
-/// [`crate::emotion::sequence`]), with the emotion weights and rewards of `config_json` (a full
+/// [`crate::env::emotion::sequence`]), with the emotion weights and rewards of `config_json` (a full
 /// or partial config). Inputs and outputs follow `schema.sandbox`.
 #[wasm_bindgen]
 pub fn emotion_sequence(config_json: &str, inputs: Vec<f64>) -> Result<Vec<f64>, JsError> {
     let cfg = Config::from_json(config_json).map_err(js)?;
-    crate::emotion::sequence(
+    crate::env::emotion::sequence(
         cfg.emotion,
         cfg.reward.search_bonus,
         cfg.reward.obstacle_penalty,
@@ -151,8 +151,8 @@ impl Playground {
     /// task, as flat frames (start included), seeded by `seed`: what a team without learning
     /// does.
     pub fn scripted_episode(&self, policy: &str, seed: u32) -> Result<Vec<f32>, JsError> {
-        let policy = crate::scripted::Policy::parse(policy).map_err(js)?;
-        let ev = crate::evaluate::evaluate(&self.tr.cfg, 1, seed as u64, true, |sc, _| {
+        let policy = crate::env::scripted::Policy::parse(policy).map_err(js)?;
+        let ev = crate::env::evaluate::evaluate(&self.tr.cfg, 1, seed as u64, true, |sc, _| {
             Ok(policy.actions(sc))
         })
         .map_err(js)?;
@@ -176,7 +176,7 @@ impl Playground {
     /// The layouts of this run's world (its frames hold `world.chasers` chasers and
     /// `world.obstacles` obstacles), as [`schema`] gives them for the paper's world.
     pub fn schema_json(&self) -> String {
-        crate::schema::schema_json_for(&self.tr.cfg)
+        crate::web::schema::schema_json_for(&self.tr.cfg)
     }
 
     /// The model as safetensors bytes (weights and config).
@@ -216,13 +216,13 @@ impl Playground {
         let mut obs = vec![0f32; team.chasers * obs_dim(team)];
         observe(&play.sc, &mut obs);
         let act = self.tr.agents.act(&obs).map_err(js)?;
-        let chasers = crate::maddpg::action_pairs(&act);
+        let chasers = crate::learn::maddpg::action_pairs(&act);
         let dir = DVec2::new(dx, dy);
         let target = play
             .sc
             .steer(dir, if dir == DVec2::ZERO { 0.0 } else { 1.0 });
         let out = play.sc.step(&chasers, Some(target), &mut play.rng);
-        let mut frame = Vec::with_capacity(crate::frame::frame_len(team));
+        let mut frame = Vec::with_capacity(crate::env::frame::frame_len(team));
         push_frame(&play.sc, play.episode, Some(&out), &mut frame);
         if out.terminated || out.truncated {
             let counts = play.sc.tally.counts();

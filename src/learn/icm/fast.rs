@@ -1,4 +1,4 @@
-//! [`Icm`]'s bonus and update on the hand-written passes of [`crate::fastmlp`] (the fast
+//! [`Icm`]'s bonus and update on the hand-written passes of [`crate::learn::fastmlp`] (the fast
 //! engine with `train.icm.fast`): the same equations on the same parameters, the gradients then
 //! through the same clipping and Adam step as the candle path. Agrees with it to float
 //! rounding (tests/icm.rs).
@@ -7,9 +7,9 @@ use candle_core::backprop::GradStore;
 
 use super::Icm;
 use crate::error::Result;
-use crate::fastmlp::{backward, forward, store_grads, Grads, Layers, Scratch, View};
-use crate::nets::clip_grad_norm;
-use crate::replay::{Batch, ACT_DIM};
+use crate::learn::fastmlp::{backward, forward, store_grads, Grads, Layers, Scratch, View};
+use crate::learn::nets::clip_grad_norm;
+use crate::learn::replay::{Batch, ACT_DIM};
 
 /// Row-major `rows x (a + b)` from the rows of two `rows x a` and `rows x b` views.
 fn concat(x: View, a: usize, y: View, b: usize, rows: usize) -> Vec<f32> {
@@ -48,7 +48,7 @@ impl Icm {
     /// [`Icm::bonus`] on the one-row passes, over a copy of the parameters read once after each
     /// change: `eta * 0.5 |f(phi(o), a) - phi(o')|^2` per chaser.
     pub fn bonus_fast(&self, obs: &[f32], act: &[f32], next: &[f32]) -> Result<Vec<f32>> {
-        let (nc, od) = (self.team.chasers, crate::obs::obs_dim(self.team));
+        let (nc, od) = (self.team.chasers, crate::env::obs::obs_dim(self.team));
         let f = self.cfg.feature;
         let mut cache = self.cache.borrow_mut();
         if cache.is_none() {
@@ -90,7 +90,7 @@ impl Icm {
     /// the inverse and forward models into both encodings, then through the encoder twice.
     pub fn update_fast(&mut self, b: &Batch, grad_clip: f64) -> Result<f64> {
         self.params_changed();
-        let (nc, od) = (self.team.chasers, crate::obs::obs_dim(self.team));
+        let (nc, od) = (self.team.chasers, crate::env::obs::obs_dim(self.team));
         let (bs, f) = (b.size, self.cfg.feature);
         let beta = self.cfg.beta as f32;
         let (encoder, inverse, model) = (self.layers(0)?, self.layers(1)?, self.layers(2)?);

@@ -1,4 +1,4 @@
-//! [`Maddpg::update`]'s round on the hand-written MLP passes of [`crate::fastmlp`]
+//! [`Maddpg::update`]'s round on the hand-written MLP passes of [`crate::learn::fastmlp`]
 //! (`train.engine = fast`): the same equations, in the same order, on the same parameters.
 //! Forward and backward passes run here; the gradients then go through the same clipping,
 //! Adam and soft target updates as the candle path, so checkpoints and resumes do not care which
@@ -10,11 +10,11 @@ use candle_core::Var;
 use candle_nn::VarMap;
 
 use super::{actor_dims, critic_dims, grad_norm, Losses, Maddpg};
-use crate::adam::Adam;
 use crate::error::Result;
-use crate::fastmlp::{backward, forward, store_grads, Grads, Layers, Scratch, View};
-use crate::nets::{clip_grad_norm, soft_update};
-use crate::replay::{Batch, ACT_DIM};
+use crate::learn::adam::Adam;
+use crate::learn::fastmlp::{backward, forward, store_grads, Grads, Layers, Scratch, View};
+use crate::learn::nets::{clip_grad_norm, soft_update};
+use crate::learn::replay::{Batch, ACT_DIM};
 
 /// Chaser i's observation columns of a batch of joint observations of `n` chasers with `od`
 /// floats each.
@@ -113,7 +113,7 @@ impl Maddpg {
     /// eq. 9's soft updates.
     pub fn update_fast(&mut self, b: &Batch) -> Result<Losses> {
         self.actors_changed();
-        let (n, od) = (self.team.chasers, crate::obs::obs_dim(self.team));
+        let (n, od) = (self.team.chasers, crate::env::obs::obs_dim(self.team));
         let (jo, ja) = (n * od, n * ACT_DIM);
         let sh = Shape {
             n,

@@ -4,8 +4,8 @@
 //! the paper).
 
 use super::Trainer;
+use crate::env::scripted::Policy;
 use crate::error::Result;
-use crate::scripted::Policy;
 
 impl Trainer {
     /// SPEC 4: sigma decays linearly from noise_start to noise_end over the first

@@ -3,22 +3,22 @@
 
 use super::{empty_replay, Trainer};
 use crate::error::Result;
-use crate::replay::Replay;
+use crate::learn::replay::Replay;
 use crate::rng::Rng;
 
 impl Trainer {
     /// The weights and the config, as safetensors bytes.
     pub fn save_checkpoint(&self) -> Result<Vec<u8>> {
-        crate::checkpoint::save(&self.cfg, &self.named_vars())
+        crate::learn::checkpoint::save(&self.cfg, &self.named_vars())
     }
 
-    /// The whole training state (see [`crate::snapshot`]) as bytes, between episodes only.
+    /// The whole training state (see [`crate::learn::snapshot`]) as bytes, between episodes only.
     pub fn snapshot(&self) -> Result<Vec<u8>> {
-        crate::snapshot::to_bytes(&self.snapshot_parts()?)
+        crate::learn::snapshot::to_bytes(&self.snapshot_parts()?)
     }
 
     /// What a snapshot holds, borrowed where it is large (the replay buffer).
-    pub fn snapshot_parts(&self) -> Result<crate::snapshot::Parts<'_>> {
+    pub fn snapshot_parts(&self) -> Result<crate::learn::snapshot::Parts<'_>> {
         if !self.between_episodes {
             return Err(crate::Error::Input(
                 "a snapshot is taken between episodes only".into(),
@@ -42,9 +42,9 @@ impl Trainer {
             Some(p) => (Some((p.replay_raw().0, p.record_len())), p.replay_raw().1),
             None => (None, 0),
         };
-        Ok(crate::snapshot::Parts {
+        Ok(crate::learn::snapshot::Parts {
             cfg: &self.cfg,
-            state: crate::snapshot::State {
+            state: crate::learn::snapshot::State {
                 episode: self.episode,
                 total_steps: self.total_steps,
                 updates: self.updates,
@@ -71,9 +71,9 @@ impl Trainer {
     /// A trainer restored from [`Trainer::snapshot`] bytes: it continues exactly where the
     /// snapshotted one stood. A corrupt or mismatched snapshot is an error.
     pub fn restore(bytes: &[u8]) -> Result<Trainer> {
-        let mut snap = crate::snapshot::from_bytes(bytes)?;
+        let mut snap = crate::learn::snapshot::from_bytes(bytes)?;
         let mut tr = Trainer::new(snap.cfg.clone())?;
-        crate::checkpoint::copy_tensors(&snap.tensors, &tr.named_vars())?;
+        crate::learn::checkpoint::copy_tensors(&snap.tensors, &tr.named_vars())?;
         tr.agents.actors_changed();
         if let Some(icm) = &tr.icm {
             icm.params_changed();
@@ -122,7 +122,7 @@ impl Trainer {
     /// mismatch or corruption returns an error and changes nothing.
     pub fn load_checkpoint(&mut self, bytes: &[u8]) -> Result<()> {
         let (theirs, ours) = (
-            crate::checkpoint::read_config(bytes)?.team(),
+            crate::learn::checkpoint::read_config(bytes)?.team(),
             self.cfg.team(),
         );
         if theirs != ours {
@@ -139,7 +139,7 @@ impl Trainer {
                 ),
             }));
         }
-        let loaded = crate::checkpoint::load_into(bytes, &self.named_vars());
+        let loaded = crate::learn::checkpoint::load_into(bytes, &self.named_vars());
         // Even a refused checkpoint may have been read in part: never act on stale weights.
         self.agents.actors_changed();
         if let Some(icm) = &self.icm {

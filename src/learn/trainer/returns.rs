@@ -5,7 +5,7 @@
 use super::Trainer;
 use crate::config::{Algorithm, RewardMode, Timing};
 use crate::error::Result;
-use crate::replay::Transition;
+use crate::learn::replay::Transition;
 
 /// A transition of the running episode, kept aside until C_m is known (`relabel` timing).
 pub(super) struct Pending {

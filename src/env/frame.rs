@@ -14,8 +14,8 @@
 //! assert_eq!(frame_len(Team { chasers: 5, ..Team::default() }), 45);
 //! ```
 
-use crate::scenario::{Scenario, StepOutcome};
-use crate::world::Team;
+use crate::env::scenario::{Scenario, StepOutcome};
+use crate::env::world::Team;
 
 /// Per-frame fields: the episode (from 1), the step within it (0 = the start), a bit mask of
 /// the chasers that searched the target this step, one of the chasers in collision (fear), and

@@ -12,7 +12,15 @@
 //!   run's `summary.json`);
 //! - `convergence_episode`: the first episode after which the 500-episode moving average of the
 //!   score stays within 10 % of its final value, on block boundaries (the moving average at a
-//!   block is the mean over it and the four before it).
+//!   block is the mean over it and the four before it);
+//! - `greedy_team_share`: of the greedy evaluation's catches, the share with a second chaser
+//!   within 0.3 of the target (a team's catch; from `summary.json`);
+//! - the learners' windows (from `summary.json`, see [`learners_windows`]): the training
+//!   episodes' own success in every window of [`WINDOW`] episodes after the last demonstration,
+//!   as the page's rolling success shows it: `window_first_60`, the episode whose window first
+//!   reaches [`SOLVED`]; `window_low_after`, the lowest window from there on; `window_last`.
+//!
+//! Runs gathered before a figure existed have NaN for it (`-` in `summary.md`).
 //!
 //! ```
 //! use maddpg_e::experiments::summary::convergence_episode;
@@ -55,6 +63,98 @@ pub struct RunSummary {
     pub greedy_success: f64,
     /// None for an empty curve.
     pub convergence_episode: Option<usize>,
+    /// NaN when unknown (a run from before the figure, or no greedy catch).
+    pub greedy_team_share: f64,
+    /// The learners' windows; NaN when unknown, `first` also when no window reached 60 %.
+    pub windows: Windows,
+}
+
+/// The learners' windows of one run (see [`learners_windows`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Windows {
+    /// The (1-based) episode whose window first reached [`SOLVED`]; NaN if none did.
+    pub first: f64,
+    /// The lowest window from `first` on; NaN if none reached it.
+    pub low_after: f64,
+    /// The last window; NaN with fewer than [`WINDOW`] learners' episodes.
+    pub last: f64,
+}
+
+impl Windows {
+    /// Unknown: a run from before the figure.
+    pub const UNKNOWN: Windows = Windows {
+        first: f64::NAN,
+        low_after: f64::NAN,
+        last: f64::NAN,
+    };
+
+    /// Whether a window reached [`SOLVED`] and none fell below it after.
+    pub fn held(&self) -> bool {
+        !self.first.is_nan() && self.low_after >= SOLVED
+    }
+
+    /// The windows as `summary.json` keeps them (null for NaN).
+    pub fn to_json(&self) -> serde_json::Value {
+        let v = |x: f64| {
+            if x.is_nan() {
+                serde_json::Value::Null
+            } else {
+                x.into()
+            }
+        };
+        serde_json::json!({"first_60": v(self.first), "low_after": v(self.low_after), "last": v(self.last)})
+    }
+
+    /// Read back from [`Windows::to_json`]'s value; unknown where it is missing.
+    pub fn from_json(v: &serde_json::Value) -> Windows {
+        let get = |k: &str| v[k].as_f64().unwrap_or(f64::NAN);
+        Windows {
+            first: get("first_60"),
+            low_after: get("low_after"),
+            last: get("last"),
+        }
+    }
+}
+
+/// The width of a learners' window, in episodes (the page's rolling success).
+pub const WINDOW: usize = 100;
+
+/// The learners' windows of a run whose episodes succeeded as `success` says, the first `start`
+/// of them demonstrations (`train.demo_episodes`): the share of successes in every window of
+/// [`WINDOW`] consecutive episodes that starts at or after `start`.
+///
+/// ```
+/// use maddpg_e::experiments::summary::learners_windows;
+/// // 10 demonstrations, then 100 failures and 150 successes: the window ending at episode
+/// // 170 (1-based) holds 60 successes (episodes 111-170) and is the first at 60 %.
+/// let mut s = vec![true; 10];
+/// s.extend(vec![false; 100]);
+/// s.extend(vec![true; 150]);
+/// let w = learners_windows(&s, 10);
+/// assert_eq!((w.first, w.low_after, w.last), (170.0, 0.6, 1.0));
+/// assert!(w.held());
+/// ```
+pub fn learners_windows(success: &[bool], start: usize) -> Windows {
+    let mut w = Windows::UNKNOWN;
+    let mut count = 0usize;
+    for i in start..success.len() {
+        count += success[i] as usize;
+        if i >= start + WINDOW {
+            count -= success[i - WINDOW] as usize;
+        }
+        if i + 1 < start + WINDOW {
+            continue;
+        }
+        let r = count as f64 / WINDOW as f64;
+        if w.first.is_nan() && r >= SOLVED {
+            (w.first, w.low_after) = ((i + 1) as f64, r);
+        }
+        if !w.first.is_nan() && r < w.low_after {
+            w.low_after = r;
+        }
+        w.last = r;
+    }
+    w
 }
 
 /// The moving-average rule above, on `(last episode of block, moving average)` pairs.
@@ -78,7 +178,8 @@ fn weighted(blocks: &[crate::experiments::curve::Block], col: &str) -> f64 {
 }
 
 impl RunSummary {
-    /// The figures of a run from its curve and its greedy success (NaN if unknown).
+    /// The figures of a run from its curve and its greedy success (NaN if unknown); the team
+    /// share and the windows are unknown until [`RunSummary::with_run`] gives them.
     pub fn from_curve(curve: &Curve, greedy_success: f64) -> Result<RunSummary> {
         let b = &curve.blocks;
         let first = b
@@ -110,7 +211,19 @@ impl RunSummary {
             success_last10: weighted(&b[b.len() - tail..], "score") / 5.0,
             greedy_success,
             convergence_episode: convergence_episode(&ma),
+            greedy_team_share: f64::NAN,
+            windows: Windows::UNKNOWN,
         })
+    }
+}
+
+impl RunSummary {
+    /// With the team share and the learners' windows of the run's `summary.json` (unknown
+    /// where it has none).
+    pub fn with_run(mut self, summary: &serde_json::Value) -> RunSummary {
+        self.greedy_team_share = summary["greedy_team_share"].as_f64().unwrap_or(f64::NAN);
+        self.windows = Windows::from_json(&summary["learners_window"]);
+        self
     }
 }
 
@@ -163,10 +276,13 @@ pub struct AlgoSummary {
     pub figures: Vec<(f64, f64)>,
     /// Seeds whose greedy success reached [`SOLVED`].
     pub seeds_solved: usize,
+    /// Seeds whose learners' windows held (reached [`SOLVED`], none below after), and seeds
+    /// whose windows are known.
+    pub windows_held: (usize, usize),
 }
 
 /// The figures summarised over seeds, by column name.
-pub const FIGURES: [&str; 7] = [
+pub const FIGURES: [&str; 11] = [
     "avg_reward",
     "avg_reward_ext",
     "avg_score",
@@ -174,6 +290,10 @@ pub const FIGURES: [&str; 7] = [
     "success_last10",
     "greedy_success",
     "convergence_episode",
+    "greedy_team_share",
+    "window_first_60",
+    "window_low_after",
+    "window_last",
 ];
 
 fn figure(r: &RunSummary, k: usize) -> f64 {
@@ -184,7 +304,11 @@ fn figure(r: &RunSummary, k: usize) -> f64 {
         3 => r.avg_search_time,
         4 => r.success_last10,
         5 => r.greedy_success,
-        _ => r.convergence_episode.map_or(f64::NAN, |e| e as f64),
+        6 => r.convergence_episode.map_or(f64::NAN, |e| e as f64),
+        7 => r.greedy_team_share,
+        8 => r.windows.first,
+        9 => r.windows.low_after,
+        _ => r.windows.last,
     }
 }
 
@@ -209,6 +333,10 @@ pub fn summarise(runs: &[RunSummary]) -> Vec<AlgoSummary> {
                     .map(|k| mean_std(&mine.iter().map(|r| figure(r, k)).collect::<Vec<_>>()))
                     .collect(),
                 seeds_solved: mine.iter().filter(|r| r.greedy_success >= SOLVED).count(),
+                windows_held: (
+                    mine.iter().filter(|r| r.windows.held()).count(),
+                    mine.iter().filter(|r| !r.windows.last.is_nan()).count(),
+                ),
                 experiment,
                 algorithm,
             }
@@ -224,6 +352,7 @@ pub fn summary_csv(algos: &[AlgoSummary]) -> String {
         head.push(format!("{f}_std"));
     }
     head.push("seeds_greedy_60".into());
+    head.push("seeds_windows_held".into());
     let mut out = head.join(",") + "\n";
     for a in algos {
         let mut cells = vec![
@@ -236,6 +365,7 @@ pub fn summary_csv(algos: &[AlgoSummary]) -> String {
             cells.push(format!("{s}"));
         }
         cells.push(a.seeds_solved.to_string());
+        cells.push(a.windows_held.0.to_string());
         out += &(cells.join(",") + "\n");
     }
     out
@@ -260,6 +390,15 @@ pub fn runs_csv(runs: &[RunSummary]) -> String {
     out
 }
 
+/// A figure to `digits` places, `-` when unknown.
+fn num(x: f64, digits: usize) -> String {
+    if x.is_nan() {
+        "-".into()
+    } else {
+        format!("{x:.digits$}")
+    }
+}
+
 fn pm((m, s): (f64, f64), digits: usize) -> String {
     if m.is_nan() {
         "-".into()
@@ -278,14 +417,15 @@ pub fn summary_md(algos: &[AlgoSummary], runs: &[RunSummary], command: &str) -> 
             Paper: Table 4 (fixed starts) or Table 5 (random starts), 30,000 episodes.\n\n";
     out += "| experiment | algorithm | seeds | avg reward (paper) | avg reward | avg reward, extrinsic | \
             avg score (paper) | avg score | search time s (paper) | search time s | success, last 10 % | \
-            greedy success (200) | seeds >= 60 % greedy | convergence episode |\n";
-    out += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+            greedy success (200) | seeds >= 60 % greedy | convergence episode | team share (greedy) | \
+            learners' windows held |\n";
+    out += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for a in algos {
         let p = paper_values(&a.experiment, &a.algorithm);
         let pv = |k: usize| p.map_or("-".to_string(), |v| format!("{:.2}", v[k]));
         let f = &a.figures;
         out += &format!(
-            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} |\n",
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} / {} | {} | {} | {} |\n",
             a.experiment,
             a.algorithm,
             a.seeds.len(),
@@ -301,14 +441,20 @@ pub fn summary_md(algos: &[AlgoSummary], runs: &[RunSummary], command: &str) -> 
             a.seeds_solved,
             a.seeds.len(),
             pm(f[6], 0),
+            pm(f[7], 2),
+            match a.windows_held {
+                (_, 0) => "-".to_string(),
+                (held, known) => format!("{held} / {known}"),
+            },
         );
     }
     out += "\n## Every run\n\n| experiment | algorithm | seed | episodes | avg reward | avg reward, extrinsic | \
-            avg score | search time s | success, last 10 % | greedy success | convergence episode |\n";
-    out += "|---|---|---|---|---|---|---|---|---|---|---|\n";
+            avg score | search time s | success, last 10 % | greedy success | convergence episode | \
+            team share | window first 60 % | window lowest after | window last |\n";
+    out += "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
     for r in runs {
         out += &format!(
-            "| {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {} | {} |\n",
+            "| {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {} | {} | {} | {} | {} | {} |\n",
             r.experiment,
             r.algorithm,
             r.seed,
@@ -324,6 +470,10 @@ pub fn summary_md(algos: &[AlgoSummary], runs: &[RunSummary], command: &str) -> 
                 format!("{:.3}", r.greedy_success)
             },
             r.convergence_episode.map_or("-".into(), |e| e.to_string()),
+            num(r.greedy_team_share, 2),
+            num(r.windows.first, 0),
+            num(r.windows.low_after, 2),
+            num(r.windows.last, 2),
         );
     }
     out

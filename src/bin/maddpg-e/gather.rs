@@ -66,7 +66,8 @@ pub fn gather(out: &Path) -> Result<(), Error> {
         let greedy = s["greedy_success"].as_f64().unwrap_or(f64::NAN);
         runs.push(
             RunSummary::from_curve(&curve, greedy)
-                .map_err(|e| Error::Input(format!("{}: {e}", dir.display())))?,
+                .map_err(|e| Error::Input(format!("{}: {e}", dir.display())))?
+                .with_run(&s),
         );
         curves.push((algo, curve));
     }

@@ -17,6 +17,7 @@ use std::time::Instant;
 
 use maddpg_e::config::Config;
 use maddpg_e::experiments::curve::{parse_episodes, Curve};
+use maddpg_e::experiments::summary::learners_windows;
 use maddpg_e::metrics::{csv_header, METRIC_COLUMNS};
 use maddpg_e::trainer::Trainer;
 use maddpg_e::Error;
@@ -333,6 +334,12 @@ fn finish(
         let k = maddpg_e::metrics::column(name).expect("a column");
         rows.iter().map(|r| r[k]).sum::<f64>() / rows.len().max(1) as f64
     };
+    let learned: Vec<bool> = rows.iter().map(|r| r[score] > 0.0).collect();
+    let windows = learners_windows(&learned, tr.cfg.train.demo_episodes);
+    let team_share = match ev.successes {
+        0 => serde_json::Value::Null,
+        k => (ev.team_catches as f64 / k as f64).into(),
+    };
     let summary = serde_json::json!({
         "out": dir.display().to_string(),
         "algorithm": tr.cfg.train.algorithm.name(),
@@ -350,6 +357,8 @@ fn finish(
         "greedy_mean_search_time": ev.mean_search_time,
         "greedy_episodes": GREEDY_EPISODES,
         "greedy_seed": seed + GREEDY_SEED_OFFSET,
+        "greedy_team_share": team_share,
+        "learners_window": windows.to_json(),
         "env_steps": tr.total_steps(),
         "update_rounds": tr.updates(),
         "resumed_from_episode": resumed_from,

@@ -25,19 +25,19 @@ fn tab_sized(c: &mut Config) {
 impl Config {
     /// A preset by name (see [`PRESETS`]).
     ///
-    /// `browser` is the configuration the task issue kept (the tuning log (docs/TUNING.md), "The catcher flag",
-    /// "Half the noise after the demonstrations" and "A catcher that waits": each chosen on seeds
-    /// 1-10, reported once on seeds 11-20). It differs from `paper` (Table 2, SPEC's observations)
-    /// where a browser tab needs it ([`tab_sized`], and an actor lr of 1e-3 against Table 2's
-    /// 1e-2), and where the calibrated task's learners needed it, each a deviation in docs/DESIGN.md's
-    /// design notes: eq. 15 (`contain`) from the first episode, the chaser's own frame, the
-    /// target's bearing, a speed action, correlated exploration noise (rho 0.7) from sigma 0.15
-    /// rather than 0.3, 500 episodes of the `wait` script (the catcher stands off until a holder is
-    /// in) as demonstrations with a cloning term (weight 10, 128 rows), that script's labels on
-    /// every step the actors take (DAgger, weight 100, imitated everywhere) and the catcher flag in
-    /// the observation. The task itself, the evading target and eq. 15's window, is `paper`'s.
-    /// `touch` is the `browser` preset as it was before: DDPG's learning rates, MPE's collision
-    /// test and the target from before the calibration.
+    /// `browser` is the configuration the task issue kept (docs/TUNING.md, "Teacher"; the tuning
+    /// log's "The catcher flag", "Half the noise after the demonstrations" and "A catcher that
+    /// waits": each chosen on seeds 1-10, reported once on seeds 11-20). It differs from `paper`
+    /// (Table 2, SPEC's observations) where a browser tab needs it ([`tab_sized`], and an actor lr
+    /// of 1e-3 against Table 2's 1e-2), and where the calibrated task's learners needed it, each a
+    /// deviation in docs/DESIGN.md's design notes: eq. 15 (`contain`) from the first episode, the
+    /// chaser's own frame, the target's bearing, a speed action, correlated exploration noise (rho
+    /// 0.7) from sigma 0.15 rather than 0.3, 500 episodes of the `wait` script (the catcher stands
+    /// off until a holder is in) as demonstrations with a cloning term (weight 10, 128 rows), that
+    /// script's labels on every step the actors take (DAgger, weight 100, imitated everywhere) and
+    /// the catcher flag in the observation. The task itself, the evading target and eq. 15's
+    /// window, is `paper`'s. `touch` is the `browser` preset as it was before: DDPG's learning
+    /// rates, MPE's collision test and the target from before the calibration.
     ///
     /// ```
     /// use maddpg_e::config::{Config, Criterion};
@@ -60,11 +60,12 @@ impl Config {
                 // the tuning log "The target's bearing and a speed action": noise that lasts about
                 // 1 / (1 - rho) = 3 steps, so that a push (braking, a turn) has an effect.
                 t.noise_corr = 0.7;
-                // the tuning log "Half the noise after the demonstrations": sigma from 0.15, so that
-                // the page's rolling success holds past the handover to the actors.
+                // the tuning log "Half the noise after the demonstrations": sigma from 0.15, so
+                // that the page's rolling success holds past the handover to the actors.
                 t.noise_start = 0.15;
-                // the tuning log "Demonstrations imitated", "DAgger with the nearest script's labels" and
-                // "A catcher that waits": the `wait` script's, so that the catch is the team's.
+                // the tuning log "Demonstrations imitated", "DAgger with the nearest script's
+                // labels" and "A catcher that waits": the `wait` script's, so that the catch is the
+                // team's.
                 t.demo_episodes = 500;
                 t.demo_bc = 10.0;
                 t.demo_batch = 128;

@@ -139,15 +139,13 @@ pub struct TrainConfig {
     /// exploration noise, and stored like any other; the actors act from the next one on. 0
     /// (the default) is the paper's: no demonstrations. A scripted teacher: not in the paper.
     pub demo_episodes: usize,
-    /// Which scripted team drives the demonstrations and labels `dagger`'s steps: `encircle`
-    /// (the default, the paper's encircling strategy), `nearest` (the nearest chaser lands on
-    /// the target, the others stand clear; the tuning log "Who lands": it contains as often, and is a
-    /// smoother map to clone), `close` (the nearest lands, the others hold a ring around the
-    /// target: `encircle` without the ring's forming; the tuning log "DAgger"), `gather` (`nearest`
-    /// until the catcher is within 0.3, then the others come in to 0.27: a team catch),
-    /// `flank` (`gather`, but a holder beyond the target from the catcher comes in at once) or
-    /// `wait` (`gather`, but the catcher stands off at 0.3 until a holder is within 0.28: the
-    /// team's catch on every start; the tuning log "A catcher that waits").
+    /// Which scripted team drives the demonstrations and labels `dagger`'s steps: `encircle` (the
+    /// default, the paper's encircling strategy), `nearest` (the nearest chaser lands on the
+    /// target, the others stand clear; the tuning log "Who lands": it contains as often, and is a
+    /// smoother map to clone), `gather` (`nearest` until the catcher is within 0.3, then the
+    /// others come in to 0.27: a team catch) or `wait` (`gather`, but the catcher stands off at
+    /// 0.3 until a holder is within 0.28: the team's catch on every start; the tuning log "A
+    /// catcher that waits").
     pub demo_policy: DemoPolicy,
     /// The weight of a behaviour-cloning term on the demonstrations, Q-filtered (DDPGfD's
     /// successor, Nair et al. 2018): the demonstrations are kept in the replay for the whole
@@ -157,9 +155,9 @@ pub struct TrainConfig {
     /// demonstrated action above the actor's, `Q_i(o, a) > Q_i(o, a_-i, mu_i(o_i))`. 0 (the
     /// default) is the paper's: no imitation. Needs `demo_episodes` and `engine = fast`.
     pub demo_bc: f64,
-    /// Nair et al.'s Q-filter on `demo_bc`: imitate a demonstrated action only where the
-    /// critic values it above the actor's (true, the default). False imitates every
-    /// demonstration row, as DDPGfD's supervised term does (a diagnostic, the tuning log "Who lands").
+    /// Nair et al.'s Q-filter on `demo_bc`: imitate a demonstrated action only where the critic
+    /// values it above the actor's (true, the default). False imitates every demonstration row, as
+    /// DDPGfD's supervised term does (a diagnostic, the tuning log "Who lands").
     pub demo_q_filter: bool,
     /// Demonstration rows added to each update's batch when `demo_bc > 0`; Nair et al.: 128
     /// beside 1,024 (an eighth).

@@ -5,8 +5,8 @@
 //! - `greedy`: every chaser heads straight for the target at full speed;
 //! - `nearest`: whichever chaser is nearest the target goes in (as `encircle`'s catcher does)
 //!   while the other two stand where they are and keep clear of it: no formation at all, only
-//!   chasers that stand in the target's way. A check of the calibration (docs/TUNING.md, "A task that
-//!   needs the team"): it contains the target about as often as `encircle`;
+//!   chasers that stand in the target's way. A check of the calibration (docs/TUNING.md,
+//!   "Calibration"): it contains the target about as often as `encircle`;
 //! - `encircle`: the paper's "encircling strategy". The chasers take stations 120 degrees apart
 //!   on a ring around the target, one on the side it would escape to (away from the chasers'
 //!   centroid), each station assigned to the chaser that makes the total way shortest. Once the
@@ -19,9 +19,9 @@
 //!   (or the target stands), the other two come straight in to 0.27 of the target, so that the
 //!   catch is the team's (tuning log "The holders come in late");
 //! - `wait`: `gather`, but the catcher stands off at 0.3 from the target until a holder is
-//!   within 0.28 of it (or over the episode's last 5 steps), and only then lands: the catch is the team's even where
-//!   one chaser's rush would make it alone (tuning log "A catcher that waits"). Its chasers that
-//!   stand turn on the spot to face the target.
+//!   within 0.28 of it (or over the episode's last 5 steps), and only then lands: the catch is
+//!   the team's even where one chaser's rush would make it alone (tuning log "A catcher that
+//!   waits"). Its chasers that stand turn on the spot to face the target.
 //!
 //! ```
 //! use maddpg_e::config::Config;

@@ -67,7 +67,8 @@ fn nan_mean(xs: impl Iterator<Item = f64>) -> f64 {
 }
 
 impl Curve {
-    /// The curve of numeric metric rows ([`crate::learn::metrics::MetricRow::numeric`]), in episode order.
+    /// The curve of numeric metric rows ([`crate::learn::metrics::MetricRow::numeric`]), in episode
+    /// order.
     pub fn from_rows(rows: &[[f64; NCOL]]) -> Curve {
         let blocks = rows
             .chunks(BLOCK)

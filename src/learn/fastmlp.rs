@@ -1,5 +1,6 @@
-//! A hand-written forward and backward pass for one chaser's MLP of a [`crate::learn::nets::BatchedMlp`]
-//! (f32, ReLU between layers, linear output), for the learners' update round.
+//! A hand-written forward and backward pass for one chaser's MLP of a
+//! [`crate::learn::nets::BatchedMlp`] (f32, ReLU between layers, linear output), for the learners'
+//! update round.
 //!
 //! candle spends most of a small network's time outside the matmuls: one allocation and one
 //! pass per operation (bias add, ReLU, its backward, broadcasts, copies). Here each layer is one

@@ -7,9 +7,9 @@
 //!
 //! The bonus is computed at every environment step, where candle's cost per operation, not the
 //! arithmetic, sets the pace. With the fast engine (`train.engine = fast`) it runs on
-//! [`crate::learn::fastmlp`]'s one-row passes over a copy of the parameters read once after each change
-//! (tests/icm.rs checks that both agree); so does the update, whose candle graph at batch 1024
-//! made MADDPG-ICM runs 3-4x longer than MADDPG's.
+//! [`crate::learn::fastmlp`]'s one-row passes over a copy of the parameters read once after each
+//! change (tests/icm.rs checks that both agree); so does the update, whose candle graph at batch
+//! 1024 made MADDPG-ICM runs 3-4x longer than MADDPG's.
 
 use candle_core::{Device, Tensor, Var, D};
 use candle_nn::{VarBuilder, VarMap};

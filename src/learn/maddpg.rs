@@ -8,9 +8,10 @@
 //! 2. actor (eq. 7): loss `-mean Q_i(o, a_1..mu_i(o_i)..a_N) + 1e-3 mean(pre-tanh^2)`;
 //! 3. eq. 9: soft target updates with tau.
 //!
-//! Adam is [`crate::learn::adam::Adam`] (candle's `AdamW` arithmetic with no weight decay); gradients are clipped
-//! to norm 0.5 per variable and chaser, as in openai/maddpg. All three chasers' networks live in
-//! one batched tensor per layer, so each step above is a few tensor operations for all of them.
+//! Adam is [`crate::learn::adam::Adam`] (candle's `AdamW` arithmetic with no weight decay);
+//! gradients are clipped to norm 0.5 per variable and chaser, as in openai/maddpg. All three
+//! chasers' networks live in one batched tensor per layer, so each step above is a few tensor
+//! operations for all of them.
 
 use candle_core::{Device, Tensor, Var, D};
 use candle_nn::VarMap;

@@ -121,7 +121,8 @@ pub fn clip_grad_norm(
         };
         let n = g.dim(0)?;
         let norms = g.sqr()?.reshape((n, ()))?.sum_keepdim(1)?.sqrt()?; // [n, 1]
-                                                                        // min(1, max_norm / norm), with a floor on the norm so that zero stays zero.
+
+        // min(1, max_norm / norm), with a floor on the norm so that zero stays zero.
         let scale = (norms.clamp(1e-12, f64::INFINITY)?.recip()? * max_norm)?.clamp(0.0, 1.0)?;
         let mut shape = vec![n];
         shape.resize(g.rank(), 1);

@@ -8,8 +8,8 @@
 //! 0.9, `10 (x - 0.9)` below 1 and `min(e^(2x - 2), 10)` beyond. It is the ablation of
 //! docs/RESULTS.md that asks whether the calibrated scripted target is what makes the task hard.
 //!
-//! Its observation ([`prey_obs_dim`] values, 15 in the paper's world), MPE's good-agent
-//! observation in our body model (for 3 chasers and 2 obstacles; `2 m` and `2 n` values for others):
+//! Its observation ([`prey_obs_dim`] values, 15 in the paper's world), MPE's good-agent observation
+//! in our body model (for 3 chasers and 2 obstacles; `2 m` and `2 n` values for others):
 //!
 //! | offset | len | field |
 //! |---|---|---|

@@ -1,12 +1,12 @@
 //! The replay buffer: one flat `f32` ring of joint transitions, sampled with the trainer's RNG.
 //!
-//! A record is `obs [N * OBS] | act [N * 2] | rew [N] | next_obs [N * OBS] | terminated [1]`
-//! for `N` chasers with observations of `OBS` floats ([`crate::env::obs::obs_dim`]); `terminated` is
+//! A record is `obs [N * OBS] | act [N * 2] | rew [N] | next_obs [N * OBS] | terminated [1]` for
+//! `N` chasers with observations of `OBS` floats ([`crate::env::obs::obs_dim`]); `terminated` is
 //! 1.0 or 0.0 (truncation is not stored: it does not mask the bootstrap). A buffer made
 //! [`Replay::with_labels`] appends `label [N * 2]` to every record: the script's action for the
-//! record's state (`train.dagger`), which the actors imitate.
-//! No tensor is made per transition: a sample gathers rows into one contiguous [`Batch`], which
-//! becomes a handful of tensors per update. Memory grows with use up to the capacity.
+//! record's state (`train.dagger`), which the actors imitate. No tensor is made per transition: a
+//! sample gathers rows into one contiguous [`Batch`], which becomes a handful of tensors per
+//! update. Memory grows with use up to the capacity.
 //!
 //! ```
 //! use maddpg_e::replay::{Replay, Transition};

@@ -2,11 +2,11 @@
 //! any point continues from its last snapshot and gives the same `episodes.csv` byte for byte.
 //!
 //! A snapshot is a safetensors file (the format of [`crate::learn::checkpoint`]): every network and
-//! target network by its checkpoint name, Adam's moments (`opt.<actor|critic|icm>.<k>`), the
-//! replay buffer's records as one `[len, record]` tensor (`replay`; a learned target's as `prey.replay`), and in the metadata the
-//! config and a [`State`] as JSON (episode, steps, update rounds, the RNG's position, the emotion
-//! module's H, m and C, the optimizers' step counts). Nothing of a running episode is saved:
-//! [`crate::learn::trainer::Trainer`] snapshots only between episodes.
+//! target network by its checkpoint name, Adam's moments (`opt.<actor|critic|icm>.<k>`), the replay
+//! buffer's records as one `[len, record]` tensor (`replay`; a learned target's as `prey.replay`),
+//! and in the metadata the config and a [`State`] as JSON (episode, steps, update rounds, the RNG's
+//! position, the emotion module's H, m and C, the optimizers' step counts). Nothing of a running
+//! episode is saved: [`crate::learn::trainer::Trainer`] snapshots only between episodes.
 //!
 //! ```
 //! use maddpg_e::config::Config;

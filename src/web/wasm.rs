@@ -61,8 +61,8 @@ pub fn bench_json(scale: f64) -> Result<String, JsError> {
 }
 
 /// The emotion sandbox: eqs. 10-14 over a hand-made sequence of episodes (see
-/// [`crate::env::emotion::sequence`]), with the emotion weights and rewards of `config_json` (a full
-/// or partial config). Inputs and outputs follow `schema.sandbox`.
+/// [`crate::env::emotion::sequence`]), with the emotion weights and rewards of `config_json` (a
+/// full or partial config). Inputs and outputs follow `schema.sandbox`.
 #[wasm_bindgen]
 pub fn emotion_sequence(config_json: &str, inputs: Vec<f64>) -> Result<Vec<f64>, JsError> {
     let cfg = Config::from_json(config_json).map_err(js)?;

@@ -212,7 +212,8 @@ impl Maddpg {
         Ok(CriticStep { loss, q_sum, grad })
     }
 
-    /// Step 2, the actor (eq. 7), through the updated critics: chaser i's action slots take mu_i(o_i).
+    /// Step 2, the actor (eq. 7), through the updated critics: chaser i's action slots take
+    /// mu_i(o_i).
     fn actor_step(
         &mut self,
         b: &Batch,

@@ -17,12 +17,12 @@ PY := $(VENV)/bin/python
 .PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm bench-scaling bench-ratios \
         test-browser tools-chromium tools-cluster test-cluster \
         mpe2-fixtures native bench-env bench-update bench-browser bench-first-chart reference results bench \
-        ablations mpe2-fixtures-commit
+        ablations mpe2-fixtures-commit rliable-fixtures rliable-fixtures-commit
 
 serve: tools pkg
 	cd www && npx vite --port $(PORT)
 
-test: tools mpe2-fixtures check-fmt test-rust test-cluster test-wasm test-browser
+test: tools mpe2-fixtures rliable-fixtures check-fmt test-rust test-cluster test-wasm test-browser
 	@echo "make test: all tiers passed"
 
 # --- installs (idempotent, quick when present) -------------------------------------------
@@ -67,6 +67,13 @@ $(VENV)/.installed:
 	$(PY) -m pip install --quiet --disable-pip-version-check mpe2==$(MPE2_VERSION)
 	@touch $@
 
+# rliable, the oracle of the field's statistics, in the same venv (its own marker, so that a venv
+# made before it gains it). arch 7.2 breaks with pandas 3, so the three are pinned together.
+RLIABLE_PINS := rliable==1.2.0 arch==7.2.0 pandas==2.3.3
+$(VENV)/.rliable: $(VENV)/.installed
+	$(PY) -m pip install --quiet --disable-pip-version-check $(RLIABLE_PINS)
+	@touch $@
+
 # --- builds --------------------------------------------------------------------------------
 pkg: tools-rust
 	wasm-pack build --release --target web --out-dir pkg
@@ -86,11 +93,23 @@ mpe2-fixtures: $(VENV)/.installed
 mpe2-fixtures-commit: $(VENV)/.installed
 	$(PY) tests/python/mpe2_oracle.py tests/fixtures/mpe2/cases.json
 
+# The same for rliable: fresh fixtures under target/ (RLIABLE_CASES); `make
+# rliable-fixtures-commit` refreshes the committed copy.
+RLIABLE_CASES := target/rliable/cases.json
+rliable-fixtures: $(VENV)/.rliable
+	@mkdir -p $(dir $(RLIABLE_CASES))
+	$(PY) tests/python/rliable_oracle.py $(RLIABLE_CASES)
+
+rliable-fixtures-commit: $(VENV)/.rliable
+	$(PY) tests/python/rliable_oracle.py tests/fixtures/rliable/cases.json
+
 check-fmt:
 	cargo fmt --check
 
 test-rust: tools-cluster
-	$(if $(wildcard $(MPE2_CASES)),MPE2_CASES=$(abspath $(MPE2_CASES))) RAYON_NUM_THREADS=1 cargo test --no-fail-fast
+	$(if $(wildcard $(MPE2_CASES)),MPE2_CASES=$(abspath $(MPE2_CASES))) \
+	  $(if $(wildcard $(RLIABLE_CASES)),RLIABLE_CASES=$(abspath $(RLIABLE_CASES))) \
+	  RAYON_NUM_THREADS=1 cargo test --no-fail-fast
 
 # compare --plan under GNU parallel and a one-node Slurm cluster started by the script (as root).
 test-cluster: tools-cluster

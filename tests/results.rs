@@ -9,6 +9,17 @@ use std::process::Command;
 
 const BIN: &str = env!("CARGO_BIN_EXE_maddpg-e");
 
+/// What `compare --gather` writes besides the figures.
+const GATHERED: [&str; 7] = [
+    "summary.csv",
+    "runs.csv",
+    "reference.json",
+    "summary.md",
+    "field.csv",
+    "pairs.csv",
+    "marl-eval.json",
+];
+
 fn root() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).to_path_buf()
 }
@@ -49,7 +60,7 @@ fn every_comparison_in_results_regathers_to_the_same_files() {
         ));
         let _ = std::fs::remove_dir_all(&copy);
         copy_tree(&dir, &copy);
-        for f in ["summary.csv", "runs.csv", "reference.json", "summary.md"] {
+        for f in GATHERED {
             std::fs::remove_file(copy.join(f)).unwrap();
         }
         let out = Command::new(BIN)
@@ -62,7 +73,7 @@ fn every_comparison_in_results_regathers_to_the_same_files() {
             "{}",
             String::from_utf8_lossy(&out.stderr)
         );
-        for f in ["summary.csv", "runs.csv", "reference.json", "summary.md"] {
+        for f in GATHERED {
             assert_eq!(
                 std::fs::read(copy.join(f)).unwrap(),
                 std::fs::read(dir.join(f)).unwrap(),

@@ -20,6 +20,10 @@
 //!   as the page's rolling success shows it: `window_first_60`, the episode whose window first
 //!   reaches [`SOLVED`]; `window_low_after`, the lowest window from there on; `window_last`.
 //!
+//! - `episode_to_50` (sample efficiency): the last episode of the first block of 100 whose
+//!   success reaches 50 %; a run that never gets there counts as its budget, censored
+//!   (`censored_50` = 1).
+//!
 //! Runs gathered before a figure existed have NaN for it (`-` in `summary.md`).
 //!
 //! ```
@@ -31,6 +35,7 @@
 
 use crate::error::{Error, Result};
 use crate::experiments::curve::Curve;
+pub use crate::experiments::windows::{learners_windows, Windows, WINDOW};
 
 /// The paper's Tables 4 (fixed starts) and 5 (random starts): average reward, average score,
 /// average search time (s) over 30,000 episodes.
@@ -67,94 +72,9 @@ pub struct RunSummary {
     pub greedy_team_share: f64,
     /// The learners' windows; NaN when unknown, `first` also when no window reached 60 %.
     pub windows: Windows,
-}
-
-/// The learners' windows of one run (see [`learners_windows`]).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Windows {
-    /// The (1-based) episode whose window first reached [`SOLVED`]; NaN if none did.
-    pub first: f64,
-    /// The lowest window from `first` on; NaN if none reached it.
-    pub low_after: f64,
-    /// The last window; NaN with fewer than [`WINDOW`] learners' episodes.
-    pub last: f64,
-}
-
-impl Windows {
-    /// Unknown: a run from before the figure.
-    pub const UNKNOWN: Windows = Windows {
-        first: f64::NAN,
-        low_after: f64::NAN,
-        last: f64::NAN,
-    };
-
-    /// Whether a window reached [`SOLVED`] and none fell below it after.
-    pub fn held(&self) -> bool {
-        !self.first.is_nan() && self.low_after >= SOLVED
-    }
-
-    /// The windows as `summary.json` keeps them (null for NaN).
-    pub fn to_json(&self) -> serde_json::Value {
-        let v = |x: f64| {
-            if x.is_nan() {
-                serde_json::Value::Null
-            } else {
-                x.into()
-            }
-        };
-        serde_json::json!({"first_60": v(self.first), "low_after": v(self.low_after), "last": v(self.last)})
-    }
-
-    /// Read back from [`Windows::to_json`]'s value; unknown where it is missing.
-    pub fn from_json(v: &serde_json::Value) -> Windows {
-        let get = |k: &str| v[k].as_f64().unwrap_or(f64::NAN);
-        Windows {
-            first: get("first_60"),
-            low_after: get("low_after"),
-            last: get("last"),
-        }
-    }
-}
-
-/// The width of a learners' window, in episodes (the page's rolling success).
-pub const WINDOW: usize = 100;
-
-/// The learners' windows of a run whose episodes succeeded as `success` says, the first `start`
-/// of them demonstrations (`train.demo_episodes`): the share of successes in every window of
-/// [`WINDOW`] consecutive episodes that starts at or after `start`.
-///
-/// ```
-/// use maddpg_e::experiments::summary::learners_windows;
-/// // 10 demonstrations, then 100 failures and 150 successes: the window ending at episode
-/// // 170 (1-based) holds 60 successes (episodes 111-170) and is the first at 60 %.
-/// let mut s = vec![true; 10];
-/// s.extend(vec![false; 100]);
-/// s.extend(vec![true; 150]);
-/// let w = learners_windows(&s, 10);
-/// assert_eq!((w.first, w.low_after, w.last), (170.0, 0.6, 1.0));
-/// assert!(w.held());
-/// ```
-pub fn learners_windows(success: &[bool], start: usize) -> Windows {
-    let mut w = Windows::UNKNOWN;
-    let mut count = 0usize;
-    for i in start..success.len() {
-        count += success[i] as usize;
-        if i >= start + WINDOW {
-            count -= success[i - WINDOW] as usize;
-        }
-        if i + 1 < start + WINDOW {
-            continue;
-        }
-        let r = count as f64 / WINDOW as f64;
-        if w.first.is_nan() && r >= SOLVED {
-            (w.first, w.low_after) = ((i + 1) as f64, r);
-        }
-        if !w.first.is_nan() && r < w.low_after {
-            w.low_after = r;
-        }
-        w.last = r;
-    }
-    w
+    /// Sample efficiency: see the module; the budget when `censored_50`.
+    pub episode_to_50: f64,
+    pub censored_50: bool,
 }
 
 /// The moving-average rule above, on `(last episode of block, moving average)` pairs.
@@ -187,6 +107,7 @@ impl RunSummary {
             .ok_or_else(|| Error::Input("a run with no finished episode".into()))?;
         let name = |codes: &[&str], x: f64| codes[x as usize].to_string();
         let tail = ((b.len() as f64 / 10.0).round() as usize).max(1);
+        let reached = b.iter().find(|blk| blk.get("score") / 5.0 >= 0.5);
         let ma: Vec<(usize, f64)> = (0..b.len())
             .map(|k| {
                 let w = &b[k.saturating_sub(4)..=k];
@@ -213,6 +134,8 @@ impl RunSummary {
             convergence_episode: convergence_episode(&ma),
             greedy_team_share: f64::NAN,
             windows: Windows::UNKNOWN,
+            episode_to_50: reached.map_or(curve.episodes(), |blk| blk.last_episode) as f64,
+            censored_50: reached.is_none(),
         })
     }
 }
@@ -282,7 +205,7 @@ pub struct AlgoSummary {
 }
 
 /// The figures summarised over seeds, by column name.
-pub const FIGURES: [&str; 11] = [
+pub const FIGURES: [&str; 13] = [
     "avg_reward",
     "avg_reward_ext",
     "avg_score",
@@ -294,6 +217,8 @@ pub const FIGURES: [&str; 11] = [
     "window_first_60",
     "window_low_after",
     "window_last",
+    "episode_to_50",
+    "censored_50",
 ];
 
 fn figure(r: &RunSummary, k: usize) -> f64 {
@@ -308,7 +233,9 @@ fn figure(r: &RunSummary, k: usize) -> f64 {
         7 => r.greedy_team_share,
         8 => r.windows.first,
         9 => r.windows.low_after,
-        _ => r.windows.last,
+        10 => r.windows.last,
+        11 => r.episode_to_50,
+        _ => r.censored_50 as u8 as f64,
     }
 }
 

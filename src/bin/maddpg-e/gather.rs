@@ -4,8 +4,8 @@
 use std::path::{Path, PathBuf};
 
 use maddpg_e::experiments::curve::{parse_episodes, Curve};
-use maddpg_e::experiments::figures;
 use maddpg_e::experiments::summary::{self, RunSummary, Series};
+use maddpg_e::experiments::{field, figures};
 use maddpg_e::Error;
 
 use crate::compare::{request_base, Request, ALL_ALGOS};
@@ -110,11 +110,16 @@ pub fn gather(out: &Path) -> Result<(), Error> {
     let summary_csv = summary::summary_csv(&algos);
     run::write_atomic(out, "summary.csv", summary_csv.as_bytes())?;
     run::write_atomic(out, "runs.csv", summary::runs_csv(&runs).as_bytes())?;
-    run::write_atomic(
-        out,
-        "summary.md",
-        summary::summary_md(&algos, &runs, &command).as_bytes(),
-    )?;
+    // The field's statistics (IQM, intervals, P(X > Y)): their own tables and a section of the
+    // summary.
+    let fields = field::algo_fields(&runs);
+    let pairs = field::pairs(&runs);
+    run::write_atomic(out, "field.csv", field::field_csv(&fields).as_bytes())?;
+    run::write_atomic(out, "pairs.csv", field::pairs_csv(&pairs).as_bytes())?;
+    let marl = serde_json::to_string_pretty(&field::marl_eval_json(&runs)).expect("JSON");
+    run::write_atomic(out, "marl-eval.json", (marl + "\n").as_bytes())?;
+    let md = summary::summary_md(&algos, &runs, &command) + &field::field_md(&fields, &pairs);
+    run::write_atomic(out, "summary.md", md.as_bytes())?;
     let series: Vec<Series> = ALL_ALGOS
         .iter()
         .filter(|a| curves.iter().any(|(x, _)| x == *a))

@@ -113,3 +113,36 @@ fn retired_probe_options_read_at_their_neutral_value_only() {
     // A field that never existed is still an unknown field.
     assert!(err(r#"{"train": {"n_stepz": 1}}"#).contains("train.n_stepz: unknown field"));
 }
+
+#[test]
+fn no_preset_has_a_teacher_and_the_teacher_is_one_opt_in() {
+    use maddpg_e::config::{DemoPolicy, PRESETS};
+    for p in PRESETS {
+        let c = Config::preset(p).unwrap();
+        assert!(
+            !c.has_teacher(),
+            "preset {p} trains with a scripted teacher"
+        );
+        assert_eq!(
+            (c.train.demo_episodes, c.train.demo_bc, c.train.dagger),
+            (0, 0.0, 0.0)
+        );
+        // The opt-in sets the teacher's fields and nothing else.
+        let t = c.with_teacher().unwrap();
+        assert!(t.has_teacher());
+        assert_eq!((t.train.demo_episodes, t.train.demo_batch), (500, 128));
+        assert_eq!((t.train.demo_bc, t.train.dagger), (10.0, 100.0));
+        assert_eq!(
+            (t.train.demo_policy, t.train.demo_q_filter),
+            (DemoPolicy::Wait, false)
+        );
+        let mut back = t.clone();
+        back.train.demo_episodes = c.train.demo_episodes;
+        back.train.demo_bc = c.train.demo_bc;
+        back.train.demo_batch = c.train.demo_batch;
+        back.train.demo_policy = c.train.demo_policy;
+        back.train.demo_q_filter = c.train.demo_q_filter;
+        back.train.dagger = c.train.dagger;
+        assert_eq!(back, c, "{p}: the teacher changed another field");
+    }
+}

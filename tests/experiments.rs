@@ -651,3 +651,29 @@ fn eval_draws_the_first_episodes_paths() {
     let last = rows.last().unwrap();
     assert_eq!(last[col("terminated")] == 1.0, caught);
 }
+
+#[test]
+fn the_teacher_is_an_opt_in_flag_that_config_json_shows() {
+    // `--teacher` puts the scripted teacher over the preset; without it the preset has none.
+    let base = tmp("teacher");
+    let plan = |dir: &Path, teacher: bool| {
+        let mut args = vec!["compare", "--plan", "--preset", "browser", "--seeds", "1"];
+        args.extend(["--algos", "maddpg", "--out", dir.to_str().unwrap()]);
+        if teacher {
+            args.push("--teacher");
+        }
+        ok(cmd(&args).output().unwrap());
+        let text = std::fs::read_to_string(dir.join("config.json")).unwrap();
+        serde_json::from_str::<serde_json::Value>(&text).unwrap()["train"].clone()
+    };
+    let plain = plan(&base.join("plain"), false);
+    let taught = plan(&base.join("taught"), true);
+    assert_eq!(
+        (&plain["demo_episodes"], &plain["dagger"]),
+        (&0.into(), &0.0.into())
+    );
+    assert_eq!(&taught["demo_episodes"], 500);
+    assert_eq!(&taught["dagger"], 100.0);
+    assert_eq!(&taught["demo_policy"], "wait");
+    let _ = std::fs::remove_dir_all(&base);
+}

@@ -159,13 +159,13 @@ fn the_page_ships_the_reference_gather_wrote() {
     );
 }
 
-/// The `browser` preset is the configuration the task issue reported on seeds 11-20 (the page's
-/// reference curves, results/page-E): every committed run of that report was made with it,
-/// field for field, but for its own algorithm, start and seed.
+/// The page's report (results/page-E, the reference curves) is the `browser` preset with the
+/// opt-in scripted teacher, reported on seeds 11-20: every committed run of it was made with
+/// that, field for field, but for its own algorithm, start and seed.
 #[test]
-fn the_browser_preset_is_the_reported_configuration() {
+fn the_page_report_is_the_browser_preset_with_the_teacher() {
     use maddpg_e::config::Config;
-    let preset = Config::preset("browser").unwrap();
+    let preset = Config::preset("browser").unwrap().with_teacher().unwrap();
     let mut runs = 0;
     for e in ["fixed1", "fixed2", "random"] {
         let dir = root().join(format!("results/page-{e}"));
@@ -188,7 +188,7 @@ fn the_browser_preset_is_the_reported_configuration() {
                 assert_eq!(
                     used,
                     want,
-                    "{} differs from the browser preset",
+                    "{} differs from the browser preset with the teacher",
                     path.display()
                 );
                 runs += 1;

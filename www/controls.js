@@ -51,8 +51,14 @@ export function download(blob, name) {
 }
 
 /** Every run's rows as CSV, with `metrics.columns` (names for algorithm and experiment). */
-export function csvText(metrics, runs) {
-  const lines = [metrics.columns.join(',')];
+export function csvText(metrics, runs, config) {
+  const t = config && config.train;
+  const taught = t && (t.demo_episodes > 0 || t.demo_bc > 0 || t.dagger > 0);
+  // A run with the scripted teacher says so before the header (read with comment='#').
+  const lines = taught ? [`# scripted teacher (not in the paper): ${JSON.stringify({
+    demo_episodes: t.demo_episodes, demo_policy: t.demo_policy, demo_bc: t.demo_bc, dagger: t.dagger,
+  })}`] : [];
+  lines.push(metrics.columns.join(','));
   for (const run of runs) {
     for (let i = 0; i < run.n; i++) {
       lines.push(metrics.columns.map((c) => {

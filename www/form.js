@@ -34,6 +34,13 @@ export function applyUrl(o) {
   if (o.preset) $('preset').value = o.preset;
   if (o.seed) $('seed').value = o.seed;
   if (o.speed) $('speed').value = o.speed;
+  if (o.teacher) $('teacher').checked = true;
+  showTeacher();
+}
+
+/** The introduction says when the run learns from the scripted teacher. */
+export function showTeacher() {
+  $('teacher-note').hidden = !$('teacher').checked;
 }
 
 /** A slider's value: the slider's once it exists, else the link's. */
@@ -47,6 +54,7 @@ export function writeUrl(urlSliders) {
   const v = {
     algo: $('algorithm').value, exp: $('experiment').value, preset: $('preset').value,
     seed: $('seed').value, speed: $('speed').value, chasers: $('chasers').value,
+    teacher: $('teacher').checked ? '1' : null, // off is the default: no key
   };
   for (const [key] of SLIDERS) v[key] = sliderValue(key, urlSliders);
   replaceUrl(v);

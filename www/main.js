@@ -13,7 +13,7 @@ import { showPaperScale } from './paper.js';
 import { renderExplainer } from './explainer.js';
 import { Sandbox } from './sandbox.js';
 import { download, csvText } from './controls.js';
-import { $, applyUrl, fitStart, showError, validSeed, writeUrl } from './form.js';
+import { $, applyUrl, fitStart, showError, showTeacher, validSeed, writeUrl } from './form.js';
 import { broadcast, startRuns, viewIndex, viewed } from './runs.js';
 import { messageHandler } from './messages.js';
 import { startAnimation } from './view.js';
@@ -129,6 +129,10 @@ function wireRunControls() {
   });
   $('reset').addEventListener('click', restart);
   for (const id of ['algorithm', 'preset', 'seed']) $(id).addEventListener('change', restart);
+  $('teacher').addEventListener('change', () => {
+    showTeacher();
+    restart();
+  });
   $('experiment').addEventListener('change', () => {
     if (restart()) showReference();
   });
@@ -167,7 +171,7 @@ function wireFilesAndViews() {
     e.target.value = '';
   });
   $('export-csv').addEventListener('click', () => download(
-    new Blob([csvText(state.schema.metrics, state.runs)], { type: 'text/csv' }),
+    new Blob([csvText(state.schema.metrics, state.runs, state.config)], { type: 'text/csv' }),
     `episodes-${$('experiment').value}-seed${$('seed').value}.csv`,
   ));
   $('pretrained').addEventListener('click', loadPretrained);

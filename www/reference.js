@@ -17,6 +17,8 @@ export async function loadReference(experiment) {
 export function describe(ref) {
   if (!ref) return 'No reference run ships for this experiment yet: the charts show your run only.';
   const a = Object.values(ref.algorithms)[0];
-  return `Lighter, dashed: reference runs (MADDPG-E green, MADDPG-ICM red, MADDPG blue), `
+  // A reference made with the opt-in teacher (`compare --teacher`) says so.
+  const taught = / --teacher\b/.test(ref.source) ? ', trained with the scripted teacher (not in the paper)' : '';
+  return `Lighter, dashed: reference runs (MADDPG-E green, MADDPG-ICM red, MADDPG blue)${taught}, `
     + `mean ± 1 std over ${a.seeds} seeds per algorithm, per ${ref.block} episodes.`;
 }

@@ -24,7 +24,10 @@ function spawn(state, algorithm, index, onMessage) {
   const w = new Worker(new URL('./worker.js', import.meta.url), { type: 'module' });
   w.onmessage = (e) => onMessage(state, index, e.data);
   w.onerror = (e) => showError(`worker failed: ${e.message}`);
-  w.postMessage({ type: MSG.INIT, preset: $('preset').value, overrides: overrides(state.urlSliders, algorithm) });
+  w.postMessage({
+    type: MSG.INIT, preset: $('preset').value, overrides: overrides(state.urlSliders, algorithm),
+    teacher: $('teacher').checked,
+  });
   return w;
 }
 

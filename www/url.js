@@ -1,4 +1,4 @@
-// URL state: algorithm, experiment, preset, seed, speed and the slider values live in the
+// URL state: algorithm, experiment, preset, seed, speed, the teacher and the slider values live in the
 // address, so that a link reproduces a run. Every parameter is checked on arrival: a value that
 // is not allowed is replaced by its default, the page works, and one notice names each dropped
 // parameter and what it allows. No visitor ever sees a JSON position.
@@ -47,6 +47,9 @@ export function checkParams(params, doc = document) {
       const options = [...doc.getElementById(SELECTS[key]).options].map((o) => o.value);
       if (options.includes(value)) ok[key] = value;
       else dropped.push({ key, value, allowed: `one of ${options.join(', ')}`, fallback: options[0] });
+    } else if (key === 'teacher') {
+      if (value === '0' || value === '1') ok.teacher = value === '1';
+      else dropped.push({ key, value, allowed: 'one of 0, 1', fallback: '0' });
     } else if (key === 'seed') {
       if (/^\d+$/.test(value) && Number(value) <= SEED_MAX) ok.seed = value;
       else dropped.push({ key, value, allowed: `a whole number in [0, ${SEED_MAX}]`, fallback: '1' });

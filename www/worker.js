@@ -96,8 +96,20 @@ function restart() {
   if (running || playing) loop(loopToken);
 }
 
-function build(preset, overrides) {
-  const next = new Playground(preset, JSON.stringify(overrides || {}));
+/** `b` over `a`, object by object (the page's overrides over the teacher's patch). */
+function merged(a, b) {
+  const out = { ...a };
+  for (const [k, v] of Object.entries(b || {})) {
+    out[k] = v && typeof v === 'object' && !Array.isArray(v) && a[k] ? merged(a[k], v) : v;
+  }
+  return out;
+}
+
+function build(preset, overrides, teacher) {
+  // The opt-in scripted teacher is the Rust schema's patch (config::teacher_patch), under the
+  // page's own overrides.
+  const all = teacher ? merged(JSON.parse(schema()).teacher, overrides) : overrides;
+  const next = new Playground(preset, JSON.stringify(all || {}));
   if (pg) pg.free();
   pg = next;
   rate.steps = 0;
@@ -120,7 +132,7 @@ onmessage = async (e) => {
         running = false;
         playing = false;
         loopToken += 1;
-        build(m.preset, m.overrides);
+        build(m.preset, m.overrides, m.teacher);
         break;
       case MSG.START:
         if (!pg.finished()) running = true;

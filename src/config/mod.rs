@@ -37,7 +37,7 @@ mod world;
 
 pub use emotion::{EmotionConfig, Timing};
 pub use patch::ConfigPatch;
-pub use presets::PRESETS;
+pub use presets::{teacher_patch, PRESETS};
 pub use task::{
     ChaserAction, Criterion, EvadeConfig, ObsFrame, ObsTarget, RewardConfig, RewardMode, Start,
     TargetBehaviour, TaskConfig,

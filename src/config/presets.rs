@@ -2,7 +2,7 @@
 //! and `touch` (the `browser` preset of the earlier measurements). docs/DESIGN.md's table lists
 //! every field they change, and a test holds it to this file.
 
-use super::{ChaserAction, Config, Criterion, DemoPolicy, ObsFrame, ObsTarget};
+use super::{ChaserAction, Config, Criterion, ObsFrame, ObsTarget};
 use crate::error::{Error, Result};
 
 /// The presets, by name: `paper` (Table 2), `browser` (small enough to learn in a tab, what the
@@ -22,21 +22,47 @@ fn tab_sized(c: &mut Config) {
     t.critic_lr = 1e-3;
 }
 
+/// The opt-in scripted teacher (not in the paper; docs/DESIGN.md, "The opt-in teacher"): the
+/// `wait` script plays the first 500 episodes as demonstrations, a cloning term of weight 10 on
+/// 128 of them joins every batch, and the script labels every step the actors take (DAgger,
+/// weight 100), imitated everywhere. The values the `browser` preset had until issue 29 (tuning
+/// log "Demonstrations imitated", "DAgger with the nearest script's labels", "A catcher that
+/// waits"); as JSON, a patch over any config (`train --teacher`, the page's toggle).
+pub fn teacher_patch() -> serde_json::Value {
+    serde_json::json!({"train": {
+        "demo_episodes": 500,
+        "demo_bc": 10.0,
+        "demo_batch": 128,
+        "demo_policy": "wait",
+        "demo_q_filter": false,
+        "dagger": 100.0,
+    }})
+}
+
 impl Config {
+    /// This config with the opt-in teacher of [`teacher_patch`] over it, validated.
+    pub fn with_teacher(&self) -> Result<Config> {
+        self.merge_json(&teacher_patch().to_string())
+    }
+
+    /// Whether a scripted teacher is on: demonstrations, their cloning, or DAgger's labels.
+    pub fn has_teacher(&self) -> bool {
+        let t = &self.train;
+        t.demo_episodes > 0 || t.demo_bc > 0.0 || t.dagger > 0.0
+    }
+
     /// A preset by name (see [`PRESETS`]).
     ///
-    /// `browser` is the configuration the task issue kept (docs/TUNING.md, "Teacher"; the tuning
-    /// log's "The catcher flag", "Half the noise after the demonstrations" and "A catcher that
-    /// waits": each chosen on seeds 1-10, reported once on seeds 11-20). It differs from `paper`
-    /// (Table 2, SPEC's observations) where a browser tab needs it ([`tab_sized`], and an actor lr
-    /// of 1e-3 against Table 2's 1e-2), and where the calibrated task's learners needed it, each a
-    /// deviation in docs/DESIGN.md's design notes: eq. 15 (`contain`) from the first episode, the
-    /// chaser's own frame, the target's bearing, a speed action, correlated exploration noise (rho
-    /// 0.7) from sigma 0.15 rather than 0.3, 500 episodes of the `wait` script (the catcher stands
-    /// off until a holder is in) as demonstrations with a cloning term (weight 10, 128 rows), that
-    /// script's labels on every step the actors take (DAgger, weight 100, imitated everywhere) and
-    /// the catcher flag in the observation. The task itself, the evading target and eq. 15's
-    /// window, is `paper`'s. `touch` is the `browser` preset as it was before: DDPG's learning
+    /// No preset has a scripted teacher: it is the opt-in [`Config::with_teacher`].
+    ///
+    /// `browser` is the configuration the task issue kept (docs/TUNING.md), without the scripted
+    /// teacher it was reported with (issue 29 took that out of every preset). It differs from
+    /// `paper` (Table 2, SPEC's observations) where a browser tab needs it ([`tab_sized`], and an
+    /// actor lr of 1e-3 against Table 2's 1e-2) and in the interface the calibrated task's
+    /// learners needed, each a row of docs/DESIGN.md's table: the chaser's own frame, the target's
+    /// bearing, a speed action, the catcher flag in the observation, correlated exploration noise
+    /// (rho 0.7) from sigma 0.15 rather than 0.3. The task itself, the evading target and eq. 15,
+    /// is `paper`'s. `touch` is the `browser` preset of the earlier measurements: DDPG's learning
     /// rates, MPE's collision test and the target from before the calibration.
     ///
     /// ```
@@ -44,8 +70,11 @@ impl Config {
     /// let b = Config::preset("browser").unwrap();
     /// assert_eq!(b.task.criterion, Criterion::Contain);
     /// assert_eq!(b.task.evade.lookahead, Config::default().task.evade.lookahead);
-    /// assert!(b.task.obs_catcher && b.train.dagger == 100.0 && b.train.noise_start == 0.15);
-    /// assert_eq!(b.train.demo_policy, maddpg_e::config::DemoPolicy::Wait);
+    /// assert!(b.task.obs_catcher && b.train.noise_start == 0.15);
+    /// // No preset has a teacher: it is an opt-in (`Config::with_teacher`).
+    /// assert_eq!((b.train.demo_episodes, b.train.dagger), (0, 0.0));
+    /// let taught = b.with_teacher().unwrap();
+    /// assert_eq!(taught.train.demo_policy, maddpg_e::config::DemoPolicy::Wait);
     /// let t = Config::preset("touch").unwrap();
     /// assert_eq!((t.task.criterion, t.train.episodes), (Criterion::Touch, 3_000));
     /// ```
@@ -63,15 +92,6 @@ impl Config {
                 // the tuning log "Half the noise after the demonstrations": sigma from 0.15, so
                 // that the page's rolling success holds past the handover to the actors.
                 t.noise_start = 0.15;
-                // the tuning log "Demonstrations imitated", "DAgger with the nearest script's
-                // labels" and "A catcher that waits": the `wait` script's, so that the catch is the
-                // team's.
-                t.demo_episodes = 500;
-                t.demo_bc = 10.0;
-                t.demo_batch = 128;
-                t.demo_policy = DemoPolicy::Wait;
-                t.demo_q_filter = false;
-                t.dagger = 100.0;
                 let k = &mut c.task;
                 k.criterion = Criterion::Contain;
                 k.obs_frame = ObsFrame::Body;

@@ -52,6 +52,8 @@ pub fn schema_json_for(cfg: &Config) -> String {
             "experiment_codes": EXPERIMENT_CODES,
         },
         "presets": presets,
+        // The opt-in scripted teacher, a patch the page's toggle puts over its overrides.
+        "teacher": crate::config::teacher_patch(),
         "emotion_terms": EMOTION_TERMS,
         "sandbox": {
             "inputs": crate::env::emotion::SANDBOX_INPUTS,

@@ -55,8 +55,10 @@ test('the reference curves are drawn before any training, with a sentence under 
       demos: s.charts.demos,
     };
   });
-  // The browser preset's 500 demonstration episodes are shaded: their success is the script's.
-  assert.equal(info.demos, 500);
+  // No teacher on arrival: the run trains on the rewards alone, nothing is shaded; the shipped
+  // reference was made with the opt-in teacher, and its sentence says so.
+  assert.equal(info.demos, 0);
+  assert.match(info.sentence, /with the scripted teacher \(not in the paper\)/);
   assert.equal(info.episodes, 0);
   assert.deepEqual(info.algos, ['maddpg', 'maddpg-e', 'maddpg-icm']);
   assert.ok(info.xmax >= 3000, `x spans the reference (${info.xmax})`);

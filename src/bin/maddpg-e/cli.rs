@@ -45,6 +45,10 @@ pub(crate) struct ConfigArgs {
     /// A JSON file of config fields to override over the preset.
     #[arg(long)]
     pub(crate) config: Option<PathBuf>,
+    /// Learn from the scripted `wait` team (demonstrations, cloning, DAgger labels): not in the
+    /// paper, and in no preset; config.json shows every field it sets.
+    #[arg(long)]
+    pub(crate) teacher: bool,
     /// contain (eq. 15) or touch; default: the preset's.
     #[arg(long)]
     pub(crate) criterion: Option<String>,
@@ -54,7 +58,7 @@ pub(crate) struct ConfigArgs {
 }
 
 impl ConfigArgs {
-    /// The preset with `--config` over it, then `flags` (each `key.path=value`, from the
+    /// The preset with `--config` over it, then `--teacher`, then `flags` (each `key.path=value`, from the
     /// command's own options), `--episodes`, `--criterion` and the `--set`s, later over earlier;
     /// validated once, so that fields that bound each other may come in any order.
     pub(crate) fn resolve(&self, flags: &[String]) -> Result<Config, Error> {
@@ -65,6 +69,9 @@ impl ConfigArgs {
                 Error::Input(format!("cannot read --config {}: {e}", path.display()))
             })?;
             patch.json(&text)?;
+        }
+        if self.teacher {
+            patch.json(&maddpg_e::config::teacher_patch().to_string())?;
         }
         for f in flags {
             patch.set(f)?;

@@ -99,10 +99,12 @@ pub fn gather(out: &Path) -> Result<(), Error> {
                 .join(","),
             r.algos.join(","),
             r.preset,
-            if r.config == request_base(&r)? {
-                String::new()
-            } else {
-                " --config DIR/config.json".into()
+            match request_base(&r)? {
+                base if r.config == base => String::new(),
+                // The opt-in teacher over the preset, and nothing else.
+                // (A run too short for the teacher's 500 demonstrations cannot be that.)
+                base if base.with_teacher().is_ok_and(|t| t == r.config) => " --teacher".into(),
+                _ => " --config DIR/config.json".into(),
             },
         ),
         Err(_) => "maddpg-e compare --gather DIR".into(),

@@ -17,7 +17,7 @@ PY := $(VENV)/bin/python
 .PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm bench-scaling bench-ratios \
         test-browser tools-chromium tools-cluster test-cluster \
         mpe2-fixtures native bench-env bench-update bench-browser bench-first-chart reference results bench \
-        ablations mpe2-fixtures-commit rliable-fixtures rliable-fixtures-commit
+        ablations ladder mpe2-fixtures-commit rliable-fixtures rliable-fixtures-commit
 
 serve: tools pkg
 	cd www && npx vite --port $(PORT)
@@ -203,6 +203,38 @@ ablations: tools-rust
 	  [ -f $$d/compare.json ] || target/release/maddpg-e compare --preset $$preset --experiment fixed1 \
 	    --seeds $(ABLATION_SEEDS) --algos $$algos $$sets --out $$d --plan > /dev/null; \
 	  nice target/release/maddpg-e compare --resume $$d --jobs $(RESULTS_JOBS); done
+
+# Issue 29's ladder of probe tasks: at the `paper` preset's scale, plain MADDPG on random starts,
+# rung by rung from MPE's forces to the calibrated task; then which of the browser preset's
+# interface choices makes eq. 4's rung learn. One resumable `compare` per rung in
+# $(LADDER_OUT)/NAME (probe runs: not committed, their table goes into docs/TUNING.md), and
+# beside each rung the `still` and `nearest` teams on the same task (`eval --policy`, 300
+# episodes). Each rung prints its summary.csv lines (success_last10 is the success of the last
+# 10 % of the run) and the two scripts' JSON. LADDER="ii ii-speed" runs some; tuning seeds by
+# default (LADDER_SEEDS=11-15 reports); LADDER_FLAGS adds compare flags (`--episodes 3000`).
+LADDER_RUNGS := \
+  "i|--set world.dynamics=mpe --set task.target=random --set task.criterion=touch" \
+  "ii|--set task.target=random --set task.criterion=touch" \
+  "iii|--set task.target=random --set task.criterion=contain" \
+  "iv|--set task.criterion=contain" \
+  "ii-body|--set task.target=random --set task.criterion=touch --set task.obs_frame=body" \
+  "ii-bearing|--set task.target=random --set task.criterion=touch --set task.obs_target=bearing" \
+  "ii-speed|--set task.target=random --set task.criterion=touch --set task.chaser_action=speed" \
+  "ii-all|--set task.target=random --set task.criterion=touch --set task.obs_frame=body --set task.obs_target=bearing --set task.chaser_action=speed"
+LADDER ?=
+LADDER_SEEDS ?= 1-10
+LADDER_OUT ?= runs/ladder
+ladder: tools-rust
+	cargo build --release --quiet --bin maddpg-e
+	@for rung in $(LADDER_RUNGS); do IFS='|' read -r name sets <<< "$$rung"; \
+	  [ -z "$(LADDER)" ] || [[ " $(LADDER) " == *" $$name "* ]] || continue; \
+	  d=$(LADDER_OUT)/$$name; mkdir -p $(LADDER_OUT); \
+	  [ -f $$d/compare.json ] || target/release/maddpg-e compare --preset paper --experiment random \
+	    --seeds $(LADDER_SEEDS) --algos maddpg $$sets $(LADDER_FLAGS) --out $$d --plan > /dev/null; \
+	  nice target/release/maddpg-e compare --resume $$d --jobs $(RESULTS_JOBS) > /dev/null 2>&1; \
+	  echo "rung $$name ($$sets):"; target/release/maddpg-e compare --gather $$d 2> /dev/null; \
+	  for p in still nearest; do target/release/maddpg-e eval --policy $$p --preset paper \
+	    --experiment random --episodes 300 --seed 7 $$sets | sed "s/^/  $$p: /"; done; done
 
 # The training benchmark, native and wasm under Node, the same workload (src/experiments/bench.rs):
 # target/bench/native.json and target/bench/wasm-node.json, then the wasm/native ratios. With

@@ -35,7 +35,7 @@
 
 use crate::error::{Error, Result};
 use crate::experiments::curve::Curve;
-pub use crate::experiments::windows::{learners_windows, Windows, WINDOW};
+pub use crate::experiments::windows::{learners_windows, Windows, SOLVED, WINDOW};
 
 /// The paper's Tables 4 (fixed starts) and 5 (random starts): average reward, average score,
 /// average search time (s) over 30,000 episodes.
@@ -185,9 +185,6 @@ pub fn band(curves: &[&Curve], col: &str) -> Band {
         })
         .collect()
 }
-
-/// The greedy success that counts a seed as solved.
-pub const SOLVED: f64 = 0.6;
 
 /// One algorithm's figures over its seeds.
 #[derive(Clone, Debug, PartialEq)]

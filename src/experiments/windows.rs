@@ -2,7 +2,8 @@
 //! [`WINDOW`] episodes after the last demonstration, as the page's rolling success shows it
 //! (the page's Chromium goal reads them).
 
-use crate::experiments::summary::SOLVED;
+/// The success that counts: a seed's greedy success, or a learners' window, at 60 %.
+pub const SOLVED: f64 = 0.6;
 
 /// The learners' windows of one run (see [`learners_windows`]).
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -2,15 +2,15 @@
 //! written by `tests/python/rliable_oracle.py` from PyPI's rliable 1.2.0; the committed copy is
 //! compiled in, and `make test` writes a fresh one under `target/` first and names it in
 //! `RLIABLE_CASES`, so that natively the installed rliable is the oracle. Point estimates must
-//! agree to rounding; an interval's ends within a tenth of its width (two bootstraps of 10,000
-//! resamples from different generators: the Monte Carlo spread of a percentile).
+//! agree to rounding; an interval's ends, drawn from rliable's own resamples, must fall within
+//! 1.5 percentile points of their rank in ours (two bootstraps from different generators).
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
 
 use maddpg_e::experiments::stats::{
-    bootstrap, improvement, iqm, mean, probability_of_improvement, Interval, BOOTSTRAP_SEED,
-    RESAMPLES,
+    bootstrap, bootstrap_stats, improvement, improvement_stats, iqm, mean, percentile,
+    probability_of_improvement, BOOTSTRAP_SEED, RESAMPLES,
 };
 use maddpg_e::rng::Rng;
 use serde::Deserialize;
@@ -39,18 +39,24 @@ struct Doc {
     cases: Vec<Case>,
 }
 
-fn agree(case: &str, what: &str, ours: Interval, theirs: &Theirs) {
+fn agree(case: &str, what: &str, point: f64, ours: &[f64], theirs: &Theirs) {
     assert!(
-        (ours.point - theirs.point).abs() <= 1e-9 * (1.0 + theirs.point.abs()),
-        "{case} {what}: point {} against rliable's {}",
-        ours.point,
+        (point - theirs.point).abs() <= 1e-9 * (1.0 + theirs.point.abs()),
+        "{case} {what}: point {point} against rliable's {}",
         theirs.point
     );
-    let tol = 0.1 * (theirs.hi - theirs.lo) + 1e-9;
-    for (end, a, b) in [("lo", ours.lo, theirs.lo), ("hi", ours.hi, theirs.hi)] {
+    // rliable's interval ends are the 2.5th and 97.5th percentiles of its own 10,000 resamples;
+    // each must lie within 1.5 percentile points of that rank in ours (the Monte Carlo spread
+    // of a quantile at 10,000 resamples is about 0.16 points; on data with few distinct values a
+    // fixed distance would not do, since the percentile jumps between atoms).
+    let eps = 1e-9 * (1.0 + theirs.point.abs());
+    for (end, q, b) in [("lo", 2.5, theirs.lo), ("hi", 97.5, theirs.hi)] {
+        let (lo, hi) = (percentile(ours, q - 1.5), percentile(ours, q + 1.5));
         assert!(
-            (a - b).abs() <= tol,
-            "{case} {what}: {end} {a} against rliable's {b} (tolerance {tol})"
+            lo - eps <= b && b <= hi + eps,
+            "{case} {what}: rliable's {end} {b} is outside our [{lo}, {hi}] (percentiles {} to {})",
+            q - 1.5,
+            q + 1.5
         );
     }
 }
@@ -69,23 +75,23 @@ fn iqm_mean_and_improvement_agree_with_rliable() {
     );
     for c in &doc.cases {
         let rng = || Rng::new(BOOTSTRAP_SEED);
-        agree(
-            &c.name,
-            "IQM",
-            bootstrap(&c.x, iqm, RESAMPLES, &mut rng()),
-            &c.iqm,
+        let dist = |stat| bootstrap_stats(&c.x, stat, RESAMPLES, &mut rng());
+        agree(&c.name, "IQM", iqm(&c.x), &dist(iqm), &c.iqm);
+        agree(&c.name, "mean", mean(&c.x), &dist(mean), &c.mean);
+        let p = probability_of_improvement(&c.x, &c.y);
+        let poi = improvement_stats(&c.x, &c.y, RESAMPLES, &mut rng());
+        agree(&c.name, "P(X > Y)", p, &poi, &c.poi);
+        // The intervals the summaries report are those distributions' 2.5th and 97.5th
+        // percentiles.
+        let (d, b) = (dist(iqm), bootstrap(&c.x, iqm, RESAMPLES, &mut rng()));
+        assert_eq!(
+            (b.point, b.lo, b.hi),
+            (iqm(&c.x), percentile(&d, 2.5), percentile(&d, 97.5))
         );
-        agree(
-            &c.name,
-            "mean",
-            bootstrap(&c.x, mean, RESAMPLES, &mut rng()),
-            &c.mean,
-        );
-        agree(
-            &c.name,
-            "P(X > Y)",
-            improvement(&c.x, &c.y, RESAMPLES, &mut rng()),
-            &c.poi,
+        let i = improvement(&c.x, &c.y, RESAMPLES, &mut rng());
+        assert_eq!(
+            (i.point, i.lo, i.hi),
+            (p, percentile(&poi, 2.5), percentile(&poi, 97.5))
         );
     }
 }

@@ -81,7 +81,7 @@ pub fn probability_of_improvement(x: &[f64], y: &[f64]) -> f64 {
 }
 
 /// numpy's `percentile(v, q)` (linear interpolation) of sorted values.
-fn percentile(sorted: &[f64], q: f64) -> f64 {
+pub fn percentile(sorted: &[f64], q: f64) -> f64 {
     let pos = q / 100.0 * (sorted.len() - 1) as f64;
     let (i, frac) = (pos.floor() as usize, pos - pos.floor());
     match sorted.get(i + 1) {
@@ -96,8 +96,7 @@ fn resample(xs: &[f64], rng: &mut Rng, out: &mut Vec<f64>) {
     out.extend((0..xs.len()).map(|_| xs[rng.below(xs.len())]));
 }
 
-fn interval(point: f64, mut stats: Vec<f64>) -> Interval {
-    stats.sort_by(f64::total_cmp);
+fn interval(point: f64, stats: Vec<f64>) -> Interval {
     Interval {
         point,
         lo: percentile(&stats, 2.5),
@@ -105,19 +104,44 @@ fn interval(point: f64, mut stats: Vec<f64>) -> Interval {
     }
 }
 
-/// `stat` of `xs` with its 95 % percentile bootstrap interval over `reps` resamples of the runs.
-pub fn bootstrap(xs: &[f64], stat: fn(&[f64]) -> f64, reps: usize, rng: &mut Rng) -> Interval {
-    if xs.is_empty() {
-        return Interval::UNKNOWN;
-    }
+/// `stat` of `reps` resamples of the runs `xs`, sorted: the bootstrap distribution.
+pub fn bootstrap_stats(
+    xs: &[f64],
+    stat: fn(&[f64]) -> f64,
+    reps: usize,
+    rng: &mut Rng,
+) -> Vec<f64> {
     let mut buf = Vec::with_capacity(xs.len());
-    let stats = (0..reps)
+    let mut stats: Vec<f64> = (0..reps)
         .map(|_| {
             resample(xs, rng, &mut buf);
             stat(&buf)
         })
         .collect();
-    interval(stat(xs), stats)
+    stats.sort_by(f64::total_cmp);
+    stats
+}
+
+/// `stat` of `xs` with its 95 % percentile bootstrap interval over `reps` resamples of the runs.
+pub fn bootstrap(xs: &[f64], stat: fn(&[f64]) -> f64, reps: usize, rng: &mut Rng) -> Interval {
+    if xs.is_empty() {
+        return Interval::UNKNOWN;
+    }
+    interval(stat(xs), bootstrap_stats(xs, stat, reps, rng))
+}
+
+/// P(X > Y) of `reps` independent resamples of X's and Y's runs, sorted.
+pub fn improvement_stats(x: &[f64], y: &[f64], reps: usize, rng: &mut Rng) -> Vec<f64> {
+    let (mut bx, mut by) = (Vec::new(), Vec::new());
+    let mut stats: Vec<f64> = (0..reps)
+        .map(|_| {
+            resample(x, rng, &mut bx);
+            resample(y, rng, &mut by);
+            probability_of_improvement(&bx, &by)
+        })
+        .collect();
+    stats.sort_by(f64::total_cmp);
+    stats
 }
 
 /// P(X > Y) with its 95 % interval, X's and Y's runs resampled independently.
@@ -125,13 +149,8 @@ pub fn improvement(x: &[f64], y: &[f64], reps: usize, rng: &mut Rng) -> Interval
     if x.is_empty() || y.is_empty() {
         return Interval::UNKNOWN;
     }
-    let (mut bx, mut by) = (Vec::new(), Vec::new());
-    let stats = (0..reps)
-        .map(|_| {
-            resample(x, rng, &mut bx);
-            resample(y, rng, &mut by);
-            probability_of_improvement(&bx, &by)
-        })
-        .collect();
-    interval(probability_of_improvement(x, y), stats)
+    interval(
+        probability_of_improvement(x, y),
+        improvement_stats(x, y, reps, rng),
+    )
 }

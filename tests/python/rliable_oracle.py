@@ -44,11 +44,15 @@ def main(path):
         sx = {"x": x.reshape(-1, 1)}
         res = {}
         for label, func in [("iqm", metrics.aggregate_iqm), ("mean", metrics.aggregate_mean)]:
+            # rliable's bootstrap draws from numpy's global generator (`np.random.choice`),
+            # whatever random_state says: seed it, so that the fixtures are the same each time.
+            np.random.seed(1)
             point, ci = library.get_interval_estimates(
                 sx, lambda s, f=func: np.array([f(s)]), reps=REPS,
                 random_state=np.random.RandomState(1))
             res[label] = interval(point["x"][0], ci["x"][:, 0])
         pairs = {"x,y": [x.reshape(-1, 1), y.reshape(-1, 1)]}
+        np.random.seed(1)
         point, ci = library.get_interval_estimates(
             pairs, metrics.probability_of_improvement, reps=REPS,
             random_state=np.random.RandomState(1))

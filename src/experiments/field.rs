@@ -6,7 +6,7 @@
 
 use crate::experiments::stats::RESAMPLES;
 use crate::experiments::stats::{bootstrap, improvement, iqm, mean, Interval, BOOTSTRAP_SEED};
-use crate::experiments::summary::RunSummary;
+use crate::experiments::summary::{groups as keys, RunSummary};
 use crate::rng::Rng;
 
 /// The metrics the statistics are taken of, by `runs.csv` column; `true` where higher is better.
@@ -53,18 +53,6 @@ pub struct Pair {
     pub y: String,
     pub metric: &'static str,
     pub p: Interval,
-}
-
-/// The (experiment, algorithm) keys in the order they first appear.
-fn keys(runs: &[RunSummary]) -> Vec<(String, String)> {
-    let mut keys: Vec<(String, String)> = Vec::new();
-    for r in runs {
-        let k = (r.experiment.clone(), r.algorithm.clone());
-        if !keys.contains(&k) {
-            keys.push(k);
-        }
-    }
-    keys
 }
 
 /// Each interval from its own generator seeded with [`BOOTSTRAP_SEED`], so that adding an

@@ -236,8 +236,8 @@ fn figure(r: &RunSummary, k: usize) -> f64 {
     }
 }
 
-/// Groups runs by (experiment, algorithm), in the order algorithms first appear.
-pub fn summarise(runs: &[RunSummary]) -> Vec<AlgoSummary> {
+/// The (experiment, algorithm) groups of `runs`, in the order they first appear.
+pub fn groups(runs: &[RunSummary]) -> Vec<(String, String)> {
     let mut keys: Vec<(String, String)> = Vec::new();
     for r in runs {
         let k = (r.experiment.clone(), r.algorithm.clone());
@@ -245,7 +245,13 @@ pub fn summarise(runs: &[RunSummary]) -> Vec<AlgoSummary> {
             keys.push(k);
         }
     }
-    keys.into_iter()
+    keys
+}
+
+/// Groups runs by (experiment, algorithm), in the order algorithms first appear.
+pub fn summarise(runs: &[RunSummary]) -> Vec<AlgoSummary> {
+    groups(runs)
+        .into_iter()
         .map(|(experiment, algorithm)| {
             let mine: Vec<&RunSummary> = runs
                 .iter()

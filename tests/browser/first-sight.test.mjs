@@ -5,31 +5,13 @@ import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { serve, browser, WWW } from './harness.mjs';
+import { serve, browser, WWW, until, openPage } from './harness.mjs';
 
 let server;
 let chrome;
 const SHOTS = process.env.SCREENSHOTS; // a folder: write the README's screenshots there
 
-async function until(page, what, fn, ms = 60000, arg = undefined) {
-  const t0 = Date.now();
-  while (Date.now() - t0 < ms) {
-    if (await page.evaluate(fn, arg)) return;
-    await new Promise((r) => setTimeout(r, 100));
-  }
-  throw new Error(`timed out waiting for ${what}`);
-}
-
-async function open(query = '', viewport = { width: 1400, height: 1000 }) {
-  const ctx = await chrome.newContext({ viewport });
-  const page = await ctx.newPage();
-  const problems = [];
-  page.on('console', (m) => m.type() === 'error' && problems.push(`console: ${m.text()}`));
-  page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
-  await page.goto(`${server.url}${query}`);
-  await until(page, 'the worker', () => !!window.__playground.schema && !!window.__playground.config);
-  return { page, problems, close: () => ctx.close() };
-}
+const open = (query = '', viewport = { width: 1400, height: 1000 }) => openPage(chrome, `${server.url}${query}`, { viewport });
 
 before(async () => {
   server = await serve();

@@ -53,3 +53,28 @@ export async function browser() {
       '--disable-background-networking', '--disable-component-update', '--disable-sync'],
   });
 }
+
+/** Polls `fn` (evaluated in the page, with `arg`) until it is truthy, or fails after `ms`. */
+export async function until(page, what, fn, ms = 60000, arg = undefined) {
+  const t0 = Date.now();
+  while (Date.now() - t0 < ms) {
+    if (await page.evaluate(fn, arg)) return;
+    await new Promise((r) => setTimeout(r, 100));
+  }
+  throw new Error(`timed out waiting for ${what}`);
+}
+
+/**
+ * A fresh page at `url` that collects console errors and page errors, once its worker has sent
+ * the schema and the config. Returns it with the problems and a close().
+ */
+export async function openPage(chrome, url, { viewport = { width: 1400, height: 1000 }, downloads = false } = {}) {
+  const ctx = await chrome.newContext({ viewport, acceptDownloads: downloads });
+  const page = await ctx.newPage();
+  const problems = [];
+  page.on('console', (m) => m.type() === 'error' && problems.push(`console: ${m.text()}`));
+  page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
+  await page.goto(url);
+  await until(page, 'the worker', () => !!window.__playground.schema && !!window.__playground.config);
+  return { page, problems, close: () => ctx.close() };
+}

@@ -4,30 +4,12 @@
 import { test, before, after } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { serve, browser } from './harness.mjs';
+import { serve, browser, until, openPage } from './harness.mjs';
 
 let server;
 let chrome;
 
-async function until(page, what, fn, ms = 60000) {
-  const t0 = Date.now();
-  while (Date.now() - t0 < ms) {
-    if (await page.evaluate(fn)) return;
-    await new Promise((r) => setTimeout(r, 100));
-  }
-  throw new Error(`timed out waiting for ${what}`);
-}
-
-async function open(query) {
-  const ctx = await chrome.newContext({ acceptDownloads: true, viewport: { width: 1400, height: 1000 } });
-  const page = await ctx.newPage();
-  const problems = [];
-  page.on('console', (m) => m.type() === 'error' && problems.push(`console: ${m.text()}`));
-  page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
-  await page.goto(`${server.url}${query}`);
-  await until(page, 'the worker', () => !!window.__playground.config);
-  return { page, problems, close: () => ctx.close() };
-}
+const open = (query) => openPage(chrome, `${server.url}${query}`, { downloads: true });
 
 const taught = (page) => page.evaluate(() => {
   const t = window.__playground.config.train;

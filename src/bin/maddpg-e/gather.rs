@@ -107,7 +107,10 @@ pub fn gather(out: &Path) -> Result<(), Error> {
                 _ => " --config DIR/config.json".into(),
             },
         ),
-        Err(_) => "maddpg-e compare --gather DIR".into(),
+        // Runs gathered without a request (a folder of runs made elsewhere); a request that is
+        // there but does not read is an error, not another command line in the summary.
+        Err(_) if !out.join("compare.json").exists() => "maddpg-e compare --gather DIR".into(),
+        Err(e) => return Err(e),
     };
     let summary_csv = summary::summary_csv(&algos);
     run::write_atomic(out, "summary.csv", summary_csv.as_bytes())?;

@@ -212,15 +212,19 @@ ablations: tools-rust
 # episodes). Each rung prints its summary.csv lines (success_last10 is the success of the last
 # 10 % of the run) and the two scripts' JSON. LADDER="ii ii-speed" runs some; tuning seeds by
 # default (LADDER_SEEDS=11-15 reports); LADDER_FLAGS adds compare flags (`--episodes 3000`).
+SPEC_INTERFACE := --set task.obs_frame=world --set task.obs_target=offset
+MPE_RADII := --set world.chaser.radius=0.075 --set world.target.radius=0.05 --set world.obstacle_radius=0.2
 LADDER_RUNGS := \
-  "i|--set world.dynamics=mpe --set task.target=random --set task.criterion=touch" \
+  "i|--set world.dynamics=mpe $(SPEC_INTERFACE) $(MPE_RADII) --set task.target=random --set task.criterion=touch" \
   "ii|--set task.target=random --set task.criterion=touch" \
   "iii|--set task.target=random --set task.criterion=contain" \
   "iv|--set task.criterion=contain" \
-  "ii-body|--set task.target=random --set task.criterion=touch --set task.obs_frame=body" \
-  "ii-bearing|--set task.target=random --set task.criterion=touch --set task.obs_target=bearing" \
-  "ii-speed|--set task.target=random --set task.criterion=touch --set task.chaser_action=speed" \
-  "ii-all|--set task.target=random --set task.criterion=touch --set task.obs_frame=body --set task.obs_target=bearing --set task.chaser_action=speed"
+  "ii-spec|$(SPEC_INTERFACE) --set task.target=random --set task.criterion=touch" \
+  "ii-offset|--set task.obs_target=offset --set task.target=random --set task.criterion=touch" \
+  "ii-world|--set task.obs_frame=world --set task.target=random --set task.criterion=touch" \
+  "ii-speed|--set task.chaser_action=speed --set task.target=random --set task.criterion=touch" \
+  "iii-mpe-radii|$(MPE_RADII) --set task.target=random --set task.criterion=contain" \
+  "iii-swept|--set task.swept=true --set task.target=random --set task.criterion=contain"
 LADDER ?=
 LADDER_SEEDS ?= 1-10
 LADDER_OUT ?= runs/ladder

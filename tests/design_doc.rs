@@ -111,6 +111,30 @@ fn every_field_a_preset_changes_has_a_row() {
     );
     let mut paper = BTreeMap::new();
     leaves(&preset("paper"), "", &mut paper);
+    // The paper preset against SPEC's defaults.
+    let mut spec = BTreeMap::new();
+    leaves(
+        &serde_json::to_value(Config::default()).unwrap(),
+        "",
+        &mut spec,
+    );
+    for (path, v) in &paper {
+        if !same(v, &spec[path]) {
+            assert!(
+                rows.contains_key(path),
+                "paper sets {path} = {v} (SPEC: {}), and docs/DESIGN.md's table has no row for it",
+                spec[path]
+            );
+            let cells = &rows[path];
+            let documented: Value = serde_json::from_str(&cells[1]).unwrap_or(Value::Null);
+            assert!(
+                cells[1] == "-" || same(&documented, &spec[path]),
+                "docs/DESIGN.md gives SPEC's {path} as {}; Config::default() has {}",
+                cells[1],
+                spec[path]
+            );
+        }
+    }
     for name in ["browser", "touch"] {
         let mut other = BTreeMap::new();
         leaves(&preset(name), "", &mut other);

@@ -267,6 +267,32 @@ fn eq15_contain_needs_the_target_inside_and_no_overlap() {
 }
 
 #[test]
+fn swept_takes_eq15_at_the_closest_approach_during_the_step() {
+    // Chaser 0 at full speed, heading along +x, 0.06 behind the target's centre and 0.01 to
+    // its side: one step carries it to 0.04 beyond, through eq. 15's window (0.025) but out of it
+    // at both ends of the step.
+    let target = v(0.5, 0.0);
+    let run = |swept: bool| {
+        let mut sc = scene(
+            [v(0.44, 0.01), v(0.0, 0.5), v(0.0, -0.5)],
+            target,
+            far_obstacles(),
+            Criterion::Contain,
+        );
+        sc.cfg.task.swept = swept;
+        sc.world.movers[0].speed = 1.0;
+        sc.step(&[[0.0, 0.0]; 3], None, &mut Rng::new(0))
+    };
+    let (end, swept) = (run(false), run(true));
+    assert!((end.distance[0] - (0.04f64.powi(2) + 0.01f64.powi(2)).sqrt()).abs() < EPS);
+    assert!(!end.searched[0] && !end.terminated);
+    assert!(swept.searched[0] && swept.terminated);
+    // The reward's distance term is the step end's either way.
+    assert_eq!(end.rewards[0].distance, swept.rewards[0].distance);
+    assert_eq!(swept.rewards[0].search, 10.0);
+}
+
+#[test]
 fn truncated_at_t_steps_without_success_and_never_both() {
     let mut sc = scene(
         [v(-0.5, 0.5), v(0.0, 0.5), v(0.0, -0.5)],

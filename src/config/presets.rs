@@ -81,7 +81,23 @@ impl Config {
     pub fn preset(name: &str) -> Result<Config> {
         let mut c = Config::default();
         match name {
-            "paper" => {}
+            "paper" => {
+                // The interface ladder (docs/TUNING.md): on eq. 4 with MPE's touch test, plain
+                // MADDPG learns with the chaser's own frame and the target's bearing together
+                // (greedy 96-100 % on tuning seeds 1-3, 10,000 episodes) and with neither alone
+                // nor with SPEC's world-frame offsets (46-62 %, where `still` gets 54 %):
+                // the turn is then the sign of one input. Eq. 4's acceleration action stays.
+                c.task.obs_frame = ObsFrame::Body;
+                c.task.obs_target = ObsTarget::Bearing;
+                // Radii under which Table 3's starts agree with eq. 15 (docs/DESIGN.md, "Radii"):
+                // MPE's put fixed2's chasers 2 and 3 inside an obstacle (0.250 and 0.252 from
+                // its centre, under R_i + R_o = 0.275) and give eq. 15 a window R_i - R_t of
+                // 0.025, a quarter of a step at top speed, which no tuning seed's MADDPG hit
+                // (docs/TUNING.md, "Eq. 15's landing"). R_i + R_o = 0.24, R_i - R_t = 0.10.
+                c.world.chaser.radius = 0.12;
+                c.world.target.radius = 0.02;
+                c.world.obstacle_radius = 0.12;
+            }
             "browser" => {
                 tab_sized(&mut c);
                 let t = &mut c.train;

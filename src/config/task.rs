@@ -94,6 +94,13 @@ pub struct TaskConfig {
     pub target: TargetBehaviour,
     /// Search success test; eq. 15 (`contain`) is the paper's.
     pub criterion: Criterion,
+    /// Take the criterion's distance test at the chaser's closest approach to the target during
+    /// the step (both go straight within a step of eq. 4, and of MPE's `p += v dt`), not only at
+    /// the step's end; the overlap clauses stay the step end's. SPEC 1.5 ("at step t"): false.
+    /// At top speed a chaser moves 0.1 per step, four times eq. 15's window of 0.025 around the
+    /// target's centre (MPE's radii), so a chaser that runs through the target at speed is
+    /// usually seen before or after it, never inside.
+    pub swept: bool,
     /// A chaser sees the target within this distance; SPEC 1.4: the whole arena (> 2 sqrt 2).
     pub sense_range: f64,
     /// Random starts: movers uniform in [-b, b]^2; SPEC 1.2: 0.9.
@@ -183,6 +190,7 @@ impl Default for TaskConfig {
             start: Start::Fixed1,
             target: TargetBehaviour::Evade,
             criterion: Criterion::Contain,
+            swept: false,
             sense_range: 3.0,
             random_mover_box: 0.9,
             random_obstacle_box: 0.7,

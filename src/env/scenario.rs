@@ -341,15 +341,21 @@ impl Scenario {
             }
         }
         actions[n] = target;
+        // task.swept: where each chaser stood relative to the target before the step.
+        let mut before = [DVec2::ZERO; MAX_CHASERS];
+        for (b, m) in before.iter_mut().zip(&self.world.movers[..n]) {
+            *b = m.pos - self.world.target().pos;
+        }
         self.world.step(&actions[..=n]);
         self.t += 1;
-        let out = self.evaluate();
+        let out = self.evaluate(&before[..n]);
         self.tally.record(&out);
         out
     }
 
-    /// Rewards, collisions and search success of the current state.
-    fn evaluate(&self) -> StepOutcome {
+    /// Rewards, collisions and search success of the current state; `before` holds each
+    /// chaser's offset from the target at the step's start (used by `task.swept`).
+    fn evaluate(&self, before: &[DVec2]) -> StepOutcome {
         let w = &self.world;
         let r = &self.cfg.reward;
         let rc = w.cfg.chaser.radius;
@@ -357,7 +363,7 @@ impl Scenario {
         let n = w.target_index();
         let pt = w.target().pos;
         let mut out = StepOutcome::default();
-        for i in 0..n {
+        for (i, &start) in before.iter().enumerate().take(n) {
             let pi = w.movers[i].pos;
             let d = pi.distance(pt);
             let part = &mut out.rewards[i];
@@ -385,14 +391,19 @@ impl Scenario {
             out.fear[i] = hit_obstacle || crowded || at_bound || w.contacts.wall[i];
 
             out.distance[i] = d;
+            // task.swept: the closest the two came during the step, both going straight.
+            let closest = match self.cfg.task.swept {
+                true => closest_on_segment(start, pi - pt),
+                false => d,
+            };
             out.searched[i] = match self.cfg.task.criterion {
                 // eq. 15: no overlap with chasers or obstacles, and |D_i - D_t| <= R_i - R_t.
                 Criterion::Contain => {
-                    let inside = d <= rc - rt;
+                    let inside = closest <= rc - rt;
                     out.blocked[i] = inside && (hit_obstacle || crowded);
                     inside && !out.blocked[i]
                 }
-                Criterion::Touch => d <= rc + rt,
+                Criterion::Touch => closest <= rc + rt,
             };
             if out.searched[i] {
                 part.search = r.search_bonus; // r1
@@ -453,4 +464,25 @@ impl Scenario {
             }
         }
     }
+}
+
+/// The distance from the origin to the segment from `a` to `b`: how close two movers came
+/// during a step in which their offset went straight from `a` to `b`.
+///
+/// ```
+/// use glam::DVec2;
+/// use maddpg_e::scenario::closest_on_segment;
+/// // passing the target 0.02 to its side, from 0.05 behind to 0.05 beyond
+/// let d = closest_on_segment(DVec2::new(-0.05, 0.02), DVec2::new(0.05, 0.02));
+/// assert!((d - 0.02).abs() < 1e-12);
+/// assert_eq!(closest_on_segment(DVec2::new(0.3, 0.4), DVec2::new(0.6, 0.8)), 0.5);
+/// ```
+pub fn closest_on_segment(a: DVec2, b: DVec2) -> f64 {
+    let ab = b - a;
+    let len2 = ab.length_squared();
+    let s = match len2 > 0.0 {
+        true => (-a.dot(ab) / len2).clamp(0.0, 1.0),
+        false => 0.0,
+    };
+    (a + s * ab).length()
 }

@@ -209,9 +209,9 @@ ablations: tools-rust
 # interface choices makes eq. 4's rung learn. One resumable `compare` per rung in
 # $(LADDER_OUT)/NAME (probe runs: not committed, their table goes into docs/TUNING.md), and
 # beside each rung the `still` and `nearest` teams on the same task (`eval --policy`, 300
-# episodes). Each rung prints its summary.csv lines (success_last10 is the success of the last
-# 10 % of the run) and the two scripts' JSON. LADDER="ii ii-speed" runs some; tuning seeds by
-# default (LADDER_SEEDS=11-15 reports); LADDER_FLAGS adds compare flags (`--episodes 3000`).
+# episodes, in the rung's folder as still.json and nearest.json). Each rung prints one row
+# (LADDER_ROW). LADDER="ii ii-spec" runs some; tuning seeds by default (LADDER_SEEDS=11-15
+# reports); LADDER_FLAGS adds compare flags (`--episodes 10000`).
 SPEC_INTERFACE := --set task.obs_frame=world --set task.obs_target=offset
 MPE_RADII := --set world.chaser.radius=0.075 --set world.target.radius=0.05 --set world.obstacle_radius=0.2
 LADDER_RUNGS := \
@@ -225,6 +225,24 @@ LADDER_RUNGS := \
   "ii-speed|--set task.chaser_action=speed --set task.target=random --set task.criterion=touch" \
   "iii-mpe-radii|$(MPE_RADII) --set task.target=random --set task.criterion=contain" \
   "iii-swept|--set task.swept=true --set task.target=random --set task.criterion=contain"
+# One row per rung: each seed's average score (5 x success) over the run's last 5,000 episodes
+# (or last sixth), beside the first's, and the seeds on which it is above `still`'s and rising.
+define LADDER_ROW
+import csv, glob, json, sys
+name, d = sys.argv[1:]
+still, near = (5 * json.load(open(d + "/" + p + ".json"))["success_rate"] for p in ("still", "nearest"))
+rows = []
+for sd in sorted(glob.glob(d + "/maddpg/seed*/"), key=lambda s: int(s.rstrip("/").split("seed")[-1])):
+    sc = [float(r["score"]) for r in csv.DictReader(open(sd + "episodes.csv"))]
+    if not sc: continue
+    b = min(5000, max(1, len(sc) // 6))
+    rows.append((sd.rstrip("/").split("seed")[-1], sum(sc[:b]) / b, sum(sc[-b:]) / b, len(sc)))
+ok = sum(last > still and last > first for _, first, last, _ in rows)
+print("rung %-14s still %.2f, nearest %.2f | last %s episodes per seed: %s | above still and rising: %d/%d" % (
+    name, still, near, "/".join(sorted({str(min(5000, max(1, n // 6))) for *_, n in rows})),
+    ", ".join("%s: %.2f (first %.2f)" % (s, l, f) for s, f, l, _ in rows), ok, len(rows)))
+endef
+export LADDER_ROW
 LADDER ?=
 LADDER_SEEDS ?= 1-10
 LADDER_OUT ?= runs/ladder
@@ -236,9 +254,10 @@ ladder: tools-rust
 	  [ -f $$d/compare.json ] || target/release/maddpg-e compare --preset paper --experiment random \
 	    --seeds $(LADDER_SEEDS) --algos maddpg $$sets $(LADDER_FLAGS) --out $$d --plan > /dev/null; \
 	  nice target/release/maddpg-e compare --resume $$d --jobs $(RESULTS_JOBS) > /dev/null 2>&1; \
-	  echo "rung $$name ($$sets):"; target/release/maddpg-e compare --gather $$d 2> /dev/null; \
+	  target/release/maddpg-e compare --gather $$d > /dev/null 2>&1; \
 	  for p in still nearest; do target/release/maddpg-e eval --policy $$p --preset paper \
-	    --experiment random --episodes 300 --seed 7 $$sets | sed "s/^/  $$p: /"; done; done
+	    --experiment random --episodes 300 --seed 7 $$sets > $$d/$$p.json; done; \
+	  python3 -c "$$LADDER_ROW" $$name $$d; done
 
 # The training benchmark, native and wasm under Node, the same workload (src/experiments/bench.rs):
 # target/bench/native.json and target/bench/wasm-node.json, then the wasm/native ratios. With

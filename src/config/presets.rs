@@ -97,6 +97,11 @@ impl Config {
                 c.world.chaser.radius = 0.12;
                 c.world.target.radius = 0.02;
                 c.world.obstacle_radius = 0.12;
+                // r3's lambda, which the paper does not give (SPEC's 0.1 is a guess): at 0.1 a
+                // team that closes in together pays more for crowding than standing costs
+                // (greedy -131 per episode against -6, random starts), and every tuning seed's
+                // MADDPG learned to stand; at 0.001 closing in pays (docs/TUNING.md, "Rung (iv)").
+                c.reward.lambda = 0.001;
             }
             "browser" => {
                 tab_sized(&mut c);

@@ -101,6 +101,20 @@ fn every_documented_value_is_the_presets() {
     }
 }
 
+/// Every leaf of `of` whose value differs from `base`'s, with both values.
+fn changes(of: &Value, base: &Value) -> Vec<(String, Value, Value)> {
+    let (mut a, mut b) = (BTreeMap::new(), BTreeMap::new());
+    leaves(of, "", &mut a);
+    leaves(base, "", &mut b);
+    a.into_iter()
+        .filter(|(path, v)| !same(v, &b[path]))
+        .map(|(path, v)| {
+            let was = b[&path].clone();
+            (path, v, was)
+        })
+        .collect()
+}
+
 #[test]
 fn every_field_a_preset_changes_has_a_row() {
     let rows = table();
@@ -109,41 +123,23 @@ fn every_field_a_preset_changes_has_a_row() {
         ["paper", "browser", "touch"],
         "a new preset needs a column"
     );
-    let mut paper = BTreeMap::new();
-    leaves(&preset("paper"), "", &mut paper);
-    // The paper preset against SPEC's defaults.
-    let mut spec = BTreeMap::new();
-    leaves(
-        &serde_json::to_value(Config::default()).unwrap(),
-        "",
-        &mut spec,
-    );
-    for (path, v) in &paper {
-        if !same(v, &spec[path]) {
-            assert!(
-                rows.contains_key(path),
-                "paper sets {path} = {v} (SPEC: {}), and docs/DESIGN.md's table has no row for it",
-                spec[path]
-            );
-            let cells = &rows[path];
-            let documented: Value = serde_json::from_str(&cells[1]).unwrap_or(Value::Null);
-            assert!(
-                cells[1] == "-" || same(&documented, &spec[path]),
-                "docs/DESIGN.md gives SPEC's {path} as {}; Config::default() has {}",
-                cells[1],
-                spec[path]
-            );
-        }
-    }
-    for name in ["browser", "touch"] {
-        let mut other = BTreeMap::new();
-        leaves(&preset(name), "", &mut other);
-        for (path, v) in &other {
-            if !same(v, &paper[path]) {
+    let spec = serde_json::to_value(Config::default()).unwrap();
+    // `paper` against SPEC's defaults, and the other presets against `paper`.
+    for (name, base, base_name) in [
+        ("paper", spec, "SPEC"),
+        ("browser", preset("paper"), "paper"),
+        ("touch", preset("paper"), "paper"),
+    ] {
+        for (path, v, was) in changes(&preset(name), &base) {
+            let cells = rows.get(&path).unwrap_or_else(|| {
+                panic!("{name} sets {path} = {v} ({base_name}: {was}), and docs/DESIGN.md's table has no row for it")
+            });
+            if base_name == "SPEC" {
+                let documented: Value = serde_json::from_str(&cells[1]).unwrap_or(Value::Null);
                 assert!(
-                    rows.contains_key(path),
-                    "{name} sets {path} = {v} (paper: {}), and docs/DESIGN.md's table has no row for it",
-                    paper[path]
+                    cells[1] == "-" || same(&documented, &was),
+                    "docs/DESIGN.md gives SPEC's {path} as {}; Config::default() has {was}",
+                    cells[1]
                 );
             }
         }

@@ -159,16 +159,11 @@ fn the_page_ships_the_reference_gather_wrote() {
     );
 }
 
-/// The page's report (results/page-E, the reference curves) is the `browser` preset with the
-/// opt-in scripted teacher, reported on seeds 11-20: every committed run of it was made with
-/// that, field for field, but for its own algorithm, start and seed.
-#[test]
-fn the_page_report_is_the_browser_preset_with_the_teacher() {
-    use maddpg_e::config::Config;
-    let preset = Config::preset("browser").unwrap().with_teacher().unwrap();
-    let mut runs = 0;
+/// Every run's config in `results/{prefix}-E`, the three starts.
+fn report_configs(prefix: &str) -> Vec<(PathBuf, maddpg_e::config::Config)> {
+    let mut out = Vec::new();
     for e in ["fixed1", "fixed2", "random"] {
-        let dir = root().join(format!("results/page-{e}"));
+        let dir = root().join(format!("results/{prefix}-{e}"));
         let algos = std::fs::read_dir(&dir).unwrap().filter_map(|d| d.ok());
         for algo in algos.filter(|d| d.path().is_dir()) {
             for run in std::fs::read_dir(algo.path())
@@ -176,24 +171,55 @@ fn the_page_report_is_the_browser_preset_with_the_teacher() {
                 .filter_map(|d| d.ok())
             {
                 let path = run.path().join("config.json");
-                if !path.exists() {
-                    continue;
+                if path.exists() {
+                    let text = std::fs::read_to_string(&path).unwrap();
+                    let used = maddpg_e::config::Config::from_json(&text).unwrap();
+                    out.push((path, used));
                 }
-                let text = std::fs::read_to_string(&path).unwrap();
-                let used = Config::from_json(&text).unwrap();
-                let mut want = preset.clone();
-                want.train.algorithm = used.train.algorithm;
-                want.train.seed = used.train.seed;
-                want.task.start = used.task.start;
-                assert_eq!(
-                    used,
-                    want,
-                    "{} differs from the browser preset with the teacher",
-                    path.display()
-                );
-                runs += 1;
             }
         }
     }
-    assert_eq!(runs, 90, "three starts, three algorithms, seeds 11-20");
+    out
+}
+
+/// The page's report (results/page-E, the reference curves) is the `browser` preset, no teacher,
+/// reported on seeds 11-20: every committed run of it was made with that, field for field, but
+/// for its own algorithm, start and seed. The report before issue 29 (results/page-teacher-E)
+/// had the opt-in teacher on every run, and its reference says so.
+#[test]
+fn the_page_report_is_the_browser_preset_and_the_earlier_one_had_the_teacher() {
+    use maddpg_e::config::Config;
+    let preset = Config::preset("browser").unwrap();
+    let runs = report_configs("page");
+    for (path, used) in &runs {
+        let mut want = preset.clone();
+        want.train.algorithm = used.train.algorithm;
+        want.train.seed = used.train.seed;
+        want.task.start = used.task.start;
+        assert_eq!(
+            used,
+            &want,
+            "{} differs from the browser preset",
+            path.display()
+        );
+    }
+    assert_eq!(
+        runs.len(),
+        90,
+        "three starts, three algorithms, seeds 11-20"
+    );
+    let taught = report_configs("page-teacher");
+    assert_eq!(taught.len(), 90);
+    for (path, used) in &taught {
+        assert!(used.has_teacher(), "{} has no teacher", path.display());
+    }
+    for e in ["fixed1", "fixed2", "random"] {
+        let dir = root().join(format!("results/page-teacher-{e}"));
+        let text = std::fs::read_to_string(dir.join("reference.json")).unwrap();
+        assert!(
+            text.contains("teacher"),
+            "{}: the reference does not name the teacher",
+            dir.display()
+        );
+    }
 }

@@ -231,11 +231,14 @@ fn wait_stands_the_catcher_off_at_0_3_until_a_holder_is_within_0_28() {
 
 #[test]
 fn wait_makes_the_team_catch_fixed2_where_gather_catches_alone() {
-    // fixed2 on the browser preset: chaser 0 starts 0.25 from a target against the wall and
-    // rushes it alone under gather; under wait it stands until a holder is in, and every catch
-    // is the team's (two chasers within 0.3).
+    // fixed2 on the browser preset with MPE's radii, the geometry the script's distances were
+    // set for (docs/DESIGN.md, "The opt-in teacher"): chaser 0 starts 0.25 from a target against
+    // the wall and rushes it alone under gather; under wait it stands until a holder is in, and
+    // every catch is the team's (two chasers within 0.3).
     let mut cfg = Config::preset("browser").unwrap();
     cfg.task.start = Start::Fixed2;
+    (cfg.world.chaser.radius, cfg.world.target.radius) = (0.075, 0.05);
+    cfg.world.obstacle_radius = 0.2;
     let run = |p: Policy| evaluate(&cfg, 10, 3, false, |sc, _| Ok(p.actions(sc))).unwrap();
     let (g, w) = (run(Policy::Gather), run(Policy::Wait));
     assert_eq!((g.successes, g.team_catches), (10, 0));

@@ -2,7 +2,7 @@
 //! and `touch` (the `browser` preset of the earlier measurements). docs/DESIGN.md's table lists
 //! every field they change, and a test holds it to this file.
 
-use super::{ChaserAction, Config, Criterion, ObsFrame, ObsTarget};
+use super::{Config, Criterion, ObsFrame, ObsTarget};
 use crate::error::{Error, Result};
 
 /// The presets, by name: `paper` (Table 2), `browser` (small enough to learn in a tab, what the
@@ -10,8 +10,9 @@ use crate::error::{Error, Result};
 /// before the calibration: what the tuning log's earlier measurements ran).
 pub const PRESETS: [&str; 3] = ["paper", "browser", "touch"];
 
-/// What a browser tab can train, for the `browser` and `touch` presets: 3,000 episodes, batch
-/// 256, a 100k replay, updates every 25 steps from 2,560 transitions on, critic lr 1e-3.
+/// What a browser tab can train, for the `browser` and `touch` presets: 3,000 episodes (the
+/// `browser` preset takes 10,000), batch 256, a 100k replay, updates every 25 steps from 2,560
+/// transitions on, critic lr 1e-3.
 fn tab_sized(c: &mut Config) {
     let t = &mut c.train;
     t.episodes = 3_000;
@@ -55,22 +56,21 @@ impl Config {
     ///
     /// No preset has a scripted teacher: it is the opt-in [`Config::with_teacher`].
     ///
-    /// `browser` is the configuration the task issue kept (docs/TUNING.md), without the scripted
-    /// teacher it was reported with (issue 29 took that out of every preset). It differs from
-    /// `paper` (Table 2, SPEC's observations) where a browser tab needs it ([`tab_sized`], and an
-    /// actor lr of 1e-3 against Table 2's 1e-2) and in the interface the calibrated task's
-    /// learners needed, each a row of docs/DESIGN.md's table: the chaser's own frame, the target's
-    /// bearing, a speed action, the catcher flag in the observation, correlated exploration noise
-    /// (rho 0.7) from sigma 0.15 rather than 0.3. The task itself, the evading target and eq. 15,
-    /// is `paper`'s. `touch` is the `browser` preset of the earlier measurements: DDPG's learning
-    /// rates, MPE's collision test and the target from before the calibration.
+    /// `paper` is Table 2 on the task issue 29 calibrated on plain MADDPG (docs/DESIGN.md's
+    /// table: the chaser's own frame and the target's bearing, radii that agree with Table 3,
+    /// r3's lambda 0.001). `browser` is that task and interface at what a tab can train
+    /// ([`tab_sized`], 10,000 episodes, an actor lr of 1e-3 against Table 2's 1e-2). `touch` is
+    /// the `browser` preset of the earlier measurements: SPEC's interface and radii, DDPG's
+    /// learning rates, MPE's collision test and the target from before the calibration.
     ///
     /// ```
     /// use maddpg_e::config::{Config, Criterion};
     /// let b = Config::preset("browser").unwrap();
     /// assert_eq!(b.task.criterion, Criterion::Contain);
     /// assert_eq!(b.task.evade.lookahead, Config::default().task.evade.lookahead);
-    /// assert!(b.task.obs_catcher && b.train.noise_start == 0.15);
+    /// assert_eq!((b.train.episodes, b.train.batch_size), (10_000, 256));
+    /// let p = Config::preset("paper").unwrap();
+    /// assert_eq!((b.task, b.world, b.reward), (p.task, p.world, p.reward));
     /// // No preset has a teacher: it is an opt-in (`Config::with_teacher`).
     /// assert_eq!((b.train.demo_episodes, b.train.dagger), (0, 0.0));
     /// let taught = b.with_teacher().unwrap();
@@ -104,22 +104,14 @@ impl Config {
                 c.reward.lambda = 0.001;
             }
             "browser" => {
+                // The `paper` task and interface at a tab's batch and update ratio (docs/TUNING.md,
+                // "The calibration's facts"): plain MADDPG's greedy success on tuning seeds 1-10,
+                // 10,000 episodes, >= 60 % on fixed1 on 9 of 10 and >= 50 % on random starts on
+                // 10 of 10, about half a minute a run natively.
+                c = Config::preset("paper")?;
                 tab_sized(&mut c);
-                let t = &mut c.train;
-                t.actor_lr = 1e-3;
-                // the tuning log "The target's bearing and a speed action": noise that lasts about
-                // 1 / (1 - rho) = 3 steps, so that a push (braking, a turn) has an effect.
-                t.noise_corr = 0.7;
-                // the tuning log "Half the noise after the demonstrations": sigma from 0.15, so
-                // that the page's rolling success holds past the handover to the actors.
-                t.noise_start = 0.15;
-                let k = &mut c.task;
-                k.criterion = Criterion::Contain;
-                k.obs_frame = ObsFrame::Body;
-                k.obs_target = ObsTarget::Bearing;
-                k.chaser_action = ChaserAction::Speed;
-                // the tuning log "The catcher flag": 1 on the chaser nearest the target.
-                k.obs_catcher = true;
+                c.train.episodes = 10_000;
+                c.train.actor_lr = 1e-3;
             }
             "touch" => {
                 tab_sized(&mut c);

@@ -38,12 +38,12 @@ test('the reference curves are drawn before any training, with a sentence under 
     };
   });
   // No teacher on arrival: the run trains on the rewards alone, nothing is shaded; the shipped
-  // reference was made with the opt-in teacher, and its sentence says so.
+  // reference was made without the teacher too, so its sentence names none.
   assert.equal(info.demos, 0);
-  assert.match(info.sentence, /with the scripted teacher \(not in the paper\)/);
+  assert.doesNotMatch(info.sentence, /teacher/);
   assert.equal(info.episodes, 0);
   assert.deepEqual(info.algos, ['maddpg', 'maddpg-e', 'maddpg-icm']);
-  assert.ok(info.xmax >= 3000, `x spans the reference (${info.xmax})`);
+  assert.ok(info.xmax >= 10000, `x spans the reference's 10,000 episodes (${info.xmax})`);
   assert.ok(info.shipped >= 30);
   assert.match(info.sentence, /mean ± 1 std over \d+ seeds/);
   // Drawn: the chart's pixels change when the reference is taken away.
@@ -89,7 +89,7 @@ const BAD_LINKS = [
   ['?phi=2&speed=warp&delta=', ['phi = 2 is not a number in [0, 1]; using 1', 'speed = warp is not one of fast, watch; using fast',
     'delta =  is not a number in [0, 1]; using 0.5']],
   ['?preset=huge&lambda=-1&colour=red', ['preset = huge is not one of browser, paper; using browser',
-    'lambda = -1 is not a number in [0, 1]; using 0.1', 'colour is not a parameter of this page; ignored']],
+    'lambda = -1 is not a number in [0, 1]; using 0.001', 'colour is not a parameter of this page; ignored']],
 ];
 
 test('bad links: the page works, and one notice names each dropped parameter and its range', async () => {

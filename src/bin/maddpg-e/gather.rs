@@ -104,6 +104,8 @@ pub fn gather(out: &Path) -> Result<(), Error> {
                 // The opt-in teacher over the preset, and nothing else.
                 // (A run too short for the teacher's 500 demonstrations cannot be that.)
                 base if base.with_teacher().is_ok_and(|t| t == r.config) => " --teacher".into(),
+                // Another config; `--teacher` over it changes nothing, and says it was taught.
+                _ if r.config.has_teacher() => " --config DIR/config.json --teacher".into(),
                 _ => " --config DIR/config.json".into(),
             },
         ),

@@ -60,7 +60,9 @@ fn bad_presets_and_overrides_are_errors() {
     assert!(resolve_config("paper", r#"{"emotion": {"k": 3}}"#).is_err());
     let cfg: serde_json::Value =
         serde_json::from_str(&resolve_config("browser", "{}").unwrap()).unwrap();
-    assert_eq!(cfg["train"]["episodes"], 3000);
+    let browser = maddpg_e::Config::preset("browser").unwrap();
+    assert_eq!(cfg["train"]["episodes"], browser.train.episodes);
+    assert_eq!(cfg["world"]["chaser"]["radius"], browser.world.chaser.radius);
 }
 
 #[wasm_bindgen_test]

@@ -62,7 +62,10 @@ fn bad_presets_and_overrides_are_errors() {
         serde_json::from_str(&resolve_config("browser", "{}").unwrap()).unwrap();
     let browser = maddpg_e::Config::preset("browser").unwrap();
     assert_eq!(cfg["train"]["episodes"], browser.train.episodes);
-    assert_eq!(cfg["world"]["chaser"]["radius"], browser.world.chaser.radius);
+    assert_eq!(
+        cfg["world"]["chaser"]["radius"],
+        browser.world.chaser.radius
+    );
 }
 
 #[wasm_bindgen_test]

@@ -178,9 +178,10 @@ results: tools-rust
 # The ablations (docs/RESULTS.md): each of SPEC's and the task issue's choices the other way, on
 # fixed1 with the paper preset and report seeds 11-13, one resumable `compare` per arm in
 # results/ablation-NAME (planned if missing, then resumed). The baseline arm is
-# results/paper-fixed1 itself. ABLATIONS="touch causal" runs some. Each arm: name, preset,
-# algorithms, config changes (emotion-only changes run MADDPG-E alone; the others do not read
-# the emotion config).
+# results/paper-fixed1 itself. The committed arms ran on the paper preset before issue 29
+# (their baseline: results/before29-paper-fixed1); move one aside to rerun it on today's.
+# ABLATIONS="touch causal" runs some. Each arm: name, preset, algorithms, config changes
+# (emotion-only changes run MADDPG-E alone; the others do not read the emotion config).
 ABLATION_ARMS := \
   "phi0|paper|maddpg-e|--set emotion.phi=0" \
   "delta0|paper|maddpg-e|--set emotion.delta=0" \

@@ -2,7 +2,7 @@
 //! chaser's own frame and the target's bearing), a random-walk target and MPE's touch test on
 //! random starts. Plain MADDPG on rewards alone must beat the chasers that stand still by a wide
 //! margin; with SPEC's world-frame offsets it did not (docs/TUNING.md, "The interface ladder"),
-//! so this fails if the interface or the learner regresses.
+//! so this fails if the interface or the learner regresses. And the half of fact (b) that holds.
 #![cfg(not(target_arch = "wasm32"))]
 
 use maddpg_e::config::{Algorithm, Config, Criterion, Start, TargetBehaviour};
@@ -45,5 +45,32 @@ fn rung_ii_is_learned_on_rewards_alone() {
     assert!(
         learned >= standing + 0.2,
         "greedy success {learned} after {EPISODES} episodes, the chasers standing still {standing}"
+    );
+}
+
+/// Issue 29's fact (b), the half that holds (docs/TUNING.md, "The calibration's facts"): on
+/// `fixed1` the `browser` preset's plain MADDPG, on rewards alone, learns a team that beats the
+/// naive one, all three chasers straight at the target (`greedy`, 20 % there over 300
+/// episodes). The other half, that the lone chaser of `nearest` gets at most half the team's
+/// success, fails on every start and is reported, not tested (TUNING.md: `nearest` 100 %).
+/// 6,000 episodes and tuning seed 2 (greedy 100 % there, TUNING.md's 6,000-episode table): a
+/// smoke test that fails when the task or the learner stops learning, not a reported result.
+#[test]
+fn learned_team_beats_the_naive_team_on_fixed1() {
+    let mut cfg = Config::preset("browser").unwrap();
+    cfg.task.start = Start::Fixed1;
+    cfg.train.algorithm = Algorithm::Maddpg;
+    cfg.train.seed = 2;
+    cfg.train.episodes = 6_000;
+    let naive = evaluate(&cfg, 200, 7, false, |sc, _| Ok(Policy::Greedy.actions(sc))).unwrap();
+    let mut tr = Trainer::new(cfg).unwrap();
+    while !tr.finished() {
+        tr.run(1_000).unwrap();
+    }
+    let team = tr.evaluate(200, 7, false).unwrap();
+    let (learned, greedy) = (team.success_rate(), naive.success_rate());
+    assert!(
+        learned >= greedy + 0.3,
+        "greedy success of the learned team {learned}, the naive team (`greedy`) {greedy}"
     );
 }

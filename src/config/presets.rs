@@ -10,12 +10,12 @@ use crate::error::{Error, Result};
 /// before the calibration: what the tuning log's earlier measurements ran).
 pub const PRESETS: [&str; 3] = ["paper", "browser", "touch"];
 
-/// What a browser tab can train, for the `browser` and `touch` presets: 3,000 episodes (the
-/// `browser` preset takes 10,000), batch 256, a 100k replay, updates every 25 steps from 2,560
+/// What a browser tab can train, for the `browser` (10,000 episodes) and `touch` (3,000)
+/// presets: `episodes`, batch 256, a 100k replay, updates every 25 steps from 2,560
 /// transitions on, critic lr 1e-3.
-fn tab_sized(c: &mut Config) {
+fn tab_sized(c: &mut Config, episodes: usize) {
     let t = &mut c.train;
-    t.episodes = 3_000;
+    t.episodes = episodes;
     t.batch_size = 256;
     t.replay_capacity = 100_000;
     t.update_every = 25;
@@ -109,12 +109,11 @@ impl Config {
                 // 10,000 episodes, >= 60 % on fixed1 on 9 of 10 and >= 50 % on random starts on
                 // 10 of 10, about half a minute a run natively.
                 c = Config::preset("paper")?;
-                tab_sized(&mut c);
-                c.train.episodes = 10_000;
+                tab_sized(&mut c, 10_000);
                 c.train.actor_lr = 1e-3;
             }
             "touch" => {
-                tab_sized(&mut c);
+                tab_sized(&mut c, 3_000);
                 // DDPG's learning rates (Lillicrap et al. 2016: actor 1e-4, critic 1e-3; with
                 // 1e-3 for both, one seed in three collapsed), MPE's collision test as the search
                 // criterion, and the target that runs whatever the chasers do (tuning log "A task

@@ -341,10 +341,13 @@ impl Scenario {
             }
         }
         actions[n] = target;
-        // task.swept: where each chaser stood relative to the target before the step.
+        // task.swept: where each chaser stood relative to the target before the step (read
+        // only under task.swept; zeros otherwise).
         let mut before = [DVec2::ZERO; MAX_CHASERS];
-        for (b, m) in before.iter_mut().zip(&self.world.movers[..n]) {
-            *b = m.pos - self.world.target().pos;
+        if self.cfg.task.swept {
+            for (b, m) in before.iter_mut().zip(&self.world.movers[..n]) {
+                *b = m.pos - self.world.target().pos;
+            }
         }
         self.world.step(&actions[..=n]);
         self.t += 1;

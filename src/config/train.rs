@@ -63,7 +63,7 @@ pub struct IcmConfig {
     /// `icm_bonus_us` and `icm_update_ms` against their candle figures). The MADDPG-ICM runs
     /// committed before it existed used candle's: `--set train.icm.fast=false` reruns them as
     /// they ran. (`fast_bonus`, its name for a few commits, is read as this field: one
-    /// committed comparison, `results/ablation-phi0`, was planned under it.)
+    /// committed comparison, `results/before29-ablation-phi0`, was planned under it.)
     #[serde(alias = "fast_bonus")]
     pub fast: bool,
 }

@@ -30,14 +30,20 @@ fn rung_ii(episodes: usize, seed: u64) -> Config {
     cfg
 }
 
-#[test]
-fn rung_ii_is_learned_on_rewards_alone() {
-    let cfg = rung_ii(EPISODES, 1);
-    let still = evaluate(&cfg, 200, 7, false, |sc, _| Ok(Policy::Still.actions(sc))).unwrap();
+/// A trainer on `cfg`, run to its last episode.
+fn trained(cfg: Config) -> Trainer {
     let mut tr = Trainer::new(cfg).unwrap();
     while !tr.finished() {
         tr.run(1_000).unwrap();
     }
+    tr
+}
+
+#[test]
+fn rung_ii_is_learned_on_rewards_alone() {
+    let cfg = rung_ii(EPISODES, 1);
+    let still = evaluate(&cfg, 200, 7, false, |sc, _| Ok(Policy::Still.actions(sc))).unwrap();
+    let tr = trained(cfg);
     let greedy = tr.evaluate(200, 7, false).unwrap();
     let (learned, standing) = (greedy.success_rate(), still.success_rate());
     // The random walk runs into standing chasers about half the time; a team that chases
@@ -63,10 +69,7 @@ fn learned_team_beats_the_naive_team_on_fixed1() {
     cfg.train.seed = 2;
     cfg.train.episodes = 6_000;
     let naive = evaluate(&cfg, 200, 7, false, |sc, _| Ok(Policy::Greedy.actions(sc))).unwrap();
-    let mut tr = Trainer::new(cfg).unwrap();
-    while !tr.finished() {
-        tr.run(1_000).unwrap();
-    }
+    let tr = trained(cfg);
     let team = tr.evaluate(200, 7, false).unwrap();
     let (learned, greedy) = (team.success_rate(), naive.success_rate());
     assert!(

@@ -30,22 +30,21 @@ fn rung_ii(episodes: usize, seed: u64) -> Config {
     cfg
 }
 
-/// A trainer on `cfg`, run to its last episode.
-fn trained(cfg: Config) -> Trainer {
+/// Greedy success over 200 episodes (seed 7) of the actors trained on `cfg` to its last episode,
+/// and of the scripted team `script` on the same task.
+fn learned_and_scripted(cfg: Config, script: Policy) -> (f64, f64) {
+    let scripted = evaluate(&cfg, 200, 7, false, |sc, _| Ok(script.actions(sc))).unwrap();
     let mut tr = Trainer::new(cfg).unwrap();
     while !tr.finished() {
         tr.run(1_000).unwrap();
     }
-    tr
+    let learned = tr.evaluate(200, 7, false).unwrap();
+    (learned.success_rate(), scripted.success_rate())
 }
 
 #[test]
 fn rung_ii_is_learned_on_rewards_alone() {
-    let cfg = rung_ii(EPISODES, 1);
-    let still = evaluate(&cfg, 200, 7, false, |sc, _| Ok(Policy::Still.actions(sc))).unwrap();
-    let tr = trained(cfg);
-    let greedy = tr.evaluate(200, 7, false).unwrap();
-    let (learned, standing) = (greedy.success_rate(), still.success_rate());
+    let (learned, standing) = learned_and_scripted(rung_ii(EPISODES, 1), Policy::Still);
     // The random walk runs into standing chasers about half the time; a team that chases
     // touches it in nearly every episode.
     assert!(
@@ -68,10 +67,7 @@ fn learned_team_beats_the_naive_team_on_fixed1() {
     cfg.train.algorithm = Algorithm::Maddpg;
     cfg.train.seed = 2;
     cfg.train.episodes = 6_000;
-    let naive = evaluate(&cfg, 200, 7, false, |sc, _| Ok(Policy::Greedy.actions(sc))).unwrap();
-    let tr = trained(cfg);
-    let team = tr.evaluate(200, 7, false).unwrap();
-    let (learned, greedy) = (team.success_rate(), naive.success_rate());
+    let (learned, greedy) = learned_and_scripted(cfg, Policy::Greedy);
     assert!(
         learned >= greedy + 0.3,
         "greedy success of the learned team {learned}, the naive team (`greedy`) {greedy}"

@@ -17,7 +17,7 @@ PY := $(VENV)/bin/python
 .PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm bench-scaling bench-ratios \
         test-browser tools-chromium tools-cluster test-cluster \
         mpe2-fixtures native bench-env bench-update bench-browser bench-first-chart reference results bench \
-        ablations ladder mpe2-fixtures-commit rliable-fixtures rliable-fixtures-commit
+        ablations map ladder mpe2-fixtures-commit rliable-fixtures rliable-fixtures-commit
 
 serve: tools pkg
 	cd www && npx vite --port $(PORT)
@@ -159,6 +159,10 @@ reference:
 	  if ! target/release/maddpg-e compare --gather $$d > /dev/null; then \
 	    echo "reference: $$d skipped"; continue; fi; \
 	  cp $$d/reference.json www/public/reference/$$(basename $$d).json; done
+	@cells=""; for d in results/map-*; do [ -f $$d/compare.json ] || continue; \
+	  target/release/maddpg-e compare --gather $$d > /dev/null 2>&1 && cells="$$cells $$d" \
+	    || echo "reference: $$d has no finished run yet; skipped"; done; \
+	  [ -z "$$cells" ] || target/release/maddpg-e map $$cells --out www/public/map
 
 # The paper's scale (Tables 4 and 5, docs/RESULTS.md): the `paper` preset, all three algorithms,
 # report seeds 11-15, one comparison per experiment in results/paper-E. Resumable: a comparison
@@ -204,6 +208,32 @@ ablations: tools-rust
 	  [ -f $$d/compare.json ] || target/release/maddpg-e compare --preset $$preset --experiment fixed1 \
 	    --seeds $(ABLATION_SEEDS) --algos $$algos $$sets --out $$d --plan > /dev/null; \
 	  nice target/release/maddpg-e compare --resume $$d --jobs $(RESULTS_JOBS); done
+
+# Issue 30's map: where does the emotion reward help? At the browser preset's scale, report seeds
+# 11-20, the three algorithms and the control (maddpg-2re: MADDPG with r_e counted twice, what
+# MADDPG-E learns from when C = 1), one resumable `compare` per cell in
+# results/map-TARGET-REWARD-START (planned if missing, then resumed): the target at rest
+# (static), on a random walk, or evading; eq. 5's reward (dense) or without its distance term
+# (sparse: reward.distance_coef = 0, only r1-r4); fixed1 or random starts. MAP="evade-sparse-random"
+# runs some cells; MAP_JOBS runs at a time (two cores: 2); MAP_BIN a copy of the binary, so that
+# a rebuild while the map runs changes none of its cells.
+MAP_TARGETS := static random evade
+MAP_REWARDS := dense sparse
+MAP_STARTS := fixed1 random
+MAP ?=
+MAP_SEEDS ?= 11-20
+MAP_JOBS ?= 2
+MAP_BIN ?= target/release/maddpg-e
+map: tools-rust
+	cargo build --release --quiet --bin maddpg-e
+	@for s in $(MAP_STARTS); do for t in $(MAP_TARGETS); do for r in $(MAP_REWARDS); do \
+	  name=$$t-$$r-$$s; [ -z "$(MAP)" ] || [[ " $(MAP) " == *" $$name "* ]] || continue; \
+	  d=results/map-$$name; sets="--set task.target=$$t"; \
+	  [ $$r = sparse ] && sets="$$sets --set reward.distance_coef=0"; \
+	  [ -f $$d/compare.json ] || $(MAP_BIN) compare --preset browser --experiment $$s \
+	    --seeds $(MAP_SEEDS) --algos maddpg-e,maddpg-icm,maddpg,maddpg-2re $$sets --out $$d --plan > /dev/null; \
+	  echo "map: $$name"; nice $(MAP_BIN) compare --resume $$d --jobs $(MAP_JOBS) > /dev/null; \
+	  done; done; done
 
 # Issue 29's ladder of probe tasks: at the `paper` preset's scale, plain MADDPG on random starts,
 # rung by rung from MPE's forces to the calibrated task; then which of the browser preset's

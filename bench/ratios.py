@@ -58,12 +58,17 @@ def main():
             for b in BATCHES:
                 row[f"{n}_{b}"] = res[n]["update_rounds_per_s"][b] / t[b]
             row[f"{n}_act_us"] = res[n]["act_us"]
+            # The roofline (issue 32): the round's GFLOP/s at batch 1024 against the FMA peak
+            # the native run measured on this core in this cycle.
+            row[f"{n}_of_peak"] = res[n]["update_gflops"] / res["native"]["peak_gflops"]
+        row["native_peak_gflops"] = res["native"]["peak_gflops"]
         for b in BATCHES:
             row[f"torch_{b}"] = t[b]
             row[f"native_rounds_{b}"] = res["native"]["update_rounds_per_s"][b]
         rows.append(row)
         parts = [
-            f"{n}/PyTorch {row[n + '_1024']:.2f}x, {row[n + '_256']:.2f}x, act {row[n + '_act_us']:.2f} us"
+            f"{n}/PyTorch {row[n + '_1024']:.2f}x, {row[n + '_256']:.2f}x, act {row[n + '_act_us']:.2f} us, "
+            f"{100 * row[n + '_of_peak']:.0f} % of peak"
             for n in ["native"] + wasms
         ]
         print(f"cycle {c + 1} ({' '.join(order)}): " + " | ".join(parts), flush=True)
@@ -82,10 +87,15 @@ def main():
     s = summary
     fmt = lambda k: f"{s[k]['median']:.2f}x ({s[k]['min']:.2f}-{s[k]['max']:.2f})"
     print(f"median over {cycles} cycles (range):")
-    print(f"  native/PyTorch: batch 1024 {fmt('native_1024')}, 256 {fmt('native_256')}; goal 1.5x")
+    pct = lambda k: f"{100 * s[k]['median']:.0f} % ({100 * s[k]['min']:.0f}-{100 * s[k]['max']:.0f})"
+    peak = s["native_peak_gflops"]
+    print(f"  native/PyTorch: batch 1024 {fmt('native_1024')}, 256 {fmt('native_256')}; goal 3x at both")
+    print(f"  native update round at batch 1024: {pct('native_of_peak')} of the measured f32 FMA peak "
+          f"({peak['median']:.0f} GFLOP/s, {peak['min']:.0f}-{peak['max']:.0f}); goal 50 %")
     for n in wasms:
-        print(f"  {n}/PyTorch: batch 1024 {fmt(n + '_1024')}, 256 {fmt(n + '_256')}; goal 0.5x, 1x")
-        print(f"  {n} act {s[n + '_act_us']['median']:.2f} us; goal < 5 us")
+        print(f"  {n}/PyTorch: batch 1024 {fmt(n + '_1024')}, 256 {fmt(n + '_256')}; goal 1.0x, 2.5x")
+        print(f"  {n} update round: {pct(n + '_of_peak')} of the native FMA peak")
+        print(f"  {n} act {s[n + '_act_us']['median']:.2f} us; goal < 3 us")
 
 
 if __name__ == "__main__":

@@ -429,7 +429,7 @@ fn bad_seeds_algos_and_sets_are_one_line_errors_naming_the_value() {
         ),
         (
             vec!["compare", "--algos", "maddpg,dqn", "--out", o],
-            "`dqn` is not one of maddpg-e, maddpg-icm, maddpg",
+            "`dqn` is not one of maddpg-e, maddpg-icm, maddpg, maddpg-2re",
         ),
         (
             vec!["compare", "--set", "task.criterion=hug", "--out", o],
@@ -438,6 +438,19 @@ fn bad_seeds_algos_and_sets_are_one_line_errors_naming_the_value() {
         (
             vec!["compare", "--set", "emotion.k=2", "--out", o],
             "emotion.k = 2 is outside [0, 1]",
+        ),
+        (
+            // The control doubles the gain: 6 is refused before anything runs.
+            vec![
+                "compare",
+                "--algos",
+                "maddpg-2re",
+                "--set",
+                "reward.env_gain=6",
+                "--out",
+                o,
+            ],
+            "reward.env_gain = 12 is outside [0, 10]",
         ),
         (
             vec!["train", "--set", "train.batch_sise=3", "--out", o],
@@ -462,6 +475,74 @@ fn bad_seeds_algos_and_sets_are_one_line_errors_naming_the_value() {
         assert!(!err.contains("line 1 column"), "{args:?}: {err}");
     }
     assert!(!out.exists(), "a refused command creates nothing");
+}
+
+/// The map's control arm: its runs are MADDPG with `reward.env_gain` doubled, listed under
+/// their own name in every table, planned as `train --algo maddpg --set reward.env_gain=2`;
+/// MADDPG-E's runs get `emotion-blocks.csv` and a summary section.
+#[test]
+fn the_control_arm_runs_as_maddpg_with_r_e_twice_under_its_own_name() {
+    let base = tmp("control");
+    let dir = base.join("cmp");
+    let mut args = compare_args(&dir);
+    let at = args.iter().position(|a| a == "maddpg-e,maddpg").unwrap();
+    args[at] = "maddpg-e,maddpg-2re".into();
+    let seeds = args.iter().position(|a| a == "3,4").unwrap();
+    args[seeds] = "3".into();
+    let mut plan = args.clone();
+    plan.push("--plan".into());
+    let lines = String::from_utf8(
+        ok(Command::new(BIN)
+            .args(&plan)
+            .env("RAYON_NUM_THREADS", "1")
+            .output()
+            .unwrap())
+        .stdout,
+    )
+    .unwrap();
+    assert!(
+        lines
+            .lines()
+            .any(|l| l.contains("--algo maddpg --set reward.env_gain=2 ")
+                && l.contains("maddpg-2re/seed3")),
+        "{lines}"
+    );
+    args.push("--force".into());
+    ok(Command::new(BIN)
+        .args(&args)
+        .env("RAYON_NUM_THREADS", "1")
+        .output()
+        .unwrap());
+    let cfg = std::fs::read_to_string(dir.join("maddpg-2re/seed3/config.json")).unwrap();
+    let cfg = maddpg_e::config::Config::from_json(&cfg).unwrap();
+    assert_eq!(cfg.train.algorithm, maddpg_e::config::Algorithm::Maddpg);
+    assert_eq!(cfg.reward.env_gain, 2.0);
+    let runs = std::fs::read_to_string(dir.join("runs.csv")).unwrap();
+    assert!(
+        runs.lines().any(|l| l.starts_with("fixed2,maddpg-2re,3,")),
+        "{runs}"
+    );
+    let pairs = std::fs::read_to_string(dir.join("pairs.csv")).unwrap();
+    assert!(pairs.contains("maddpg-e,maddpg-2re"), "{pairs}");
+    let blocks = std::fs::read_to_string(dir.join("emotion-blocks.csv")).unwrap();
+    assert!(
+        blocks.lines().nth(1).unwrap().starts_with("maddpg-e,3,0,"),
+        "{blocks}"
+    );
+    let md = std::fs::read_to_string(dir.join("summary.md")).unwrap();
+    assert!(md.contains("## What the emotion module did"));
+    // Without the per-episode CSVs (a clone), gathering again keeps the blocks it had.
+    std::fs::remove_file(dir.join("maddpg-e/seed3/episodes.csv")).unwrap();
+    ok(cmd(&["compare", "--gather", dir.to_str().unwrap()])
+        .output()
+        .unwrap());
+    assert_eq!(
+        std::fs::read_to_string(dir.join("emotion-blocks.csv")).unwrap(),
+        blocks
+    );
+    assert!(std::fs::read_to_string(dir.join("summary.md"))
+        .unwrap()
+        .contains("What the emotion module did"));
 }
 
 #[test]
@@ -560,8 +641,46 @@ fn bench_writes_every_key_as_json() {
     ] {
         assert!(printed[k].as_f64().unwrap() > 0.0, "{k}");
     }
+    // The roofline: the round's GFLOP/s is its FLOPs times its rate; the peak is measured.
+    let flops = maddpg_e::experiments::roofline::update_round_flops(
+        maddpg_e::world::Team::default(),
+        64,
+        1024,
+    );
+    let rate = printed["update_rounds_per_s"]["1024"].as_f64().unwrap();
+    let gflops = printed["update_gflops"].as_f64().unwrap();
+    assert!((gflops - flops * rate / 1e9).abs() < 1e-9 * gflops.max(1.0));
+    assert!(printed["peak_gflops"].as_f64().unwrap() > 0.0);
     let r = cmd(&["bench", "--scale", "0"]).output().unwrap();
     assert!(String::from_utf8_lossy(&r.stderr).contains("--scale = 0 is outside (0, 100]"));
+}
+
+/// The update round's FLOPs by hand, matmul by matmul as `src/learn/maddpg/fast.rs` does them,
+/// for three chasers (actor 18-64-64-2, critic 60-64-64-1): per chaser and batch row,
+/// multiply-adds.
+#[test]
+fn the_update_rounds_flops_by_hand() {
+    let actor_fwd = 18 * 64 + 64 * 64 + 64 * 2; // 5,376
+    let critic_fwd = 60 * 64 + 64 * 64 + 64; // 8,000
+                                             // The critic's backward for its weights: dW of all three layers, dA of the upper two.
+    let critic_bwd_w = critic_fwd + (64 + 64 * 64); // 12,160
+                                                    // The critic's backward for its input only: dA of all three layers.
+    let critic_bwd_in = 64 + 64 * 64 + 64 * 60; // 8,000
+                                                // The actor's backward for its weights: dW of all three, dA of the upper two.
+    let actor_bwd_w = actor_fwd + (64 * 2 + 64 * 64); // 9,600
+    let critic_step = actor_fwd /* target actor */ + critic_fwd /* target critic */
+        + critic_fwd + critic_bwd_w;
+    let actor_step = actor_fwd + critic_fwd + critic_bwd_in + actor_bwd_w;
+    assert_eq!(critic_step + actor_step, 64_512);
+    for batch in [256usize, 1024] {
+        let by_hand = 2.0 * ((critic_step + actor_step) * 3 * batch) as f64;
+        let f = maddpg_e::experiments::roofline::update_round_flops(
+            maddpg_e::world::Team::default(),
+            64,
+            batch,
+        );
+        assert_eq!(f, by_hand, "batch {batch}");
+    }
 }
 
 #[test]

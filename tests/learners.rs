@@ -242,6 +242,40 @@ fn smoke_training_of_every_algorithm() {
     }
 }
 
+/// The map's control arm (`reward.env_gain = 2` on MADDPG) is MADDPG-E with C = 1: with phi,
+/// delta and omega 0, H stays 0, so E = 0 and rho = 1 (the zero guard), and eq. 14 gives C = 1
+/// in every episode; under `causal` timing both store each step at once, so they learn the same
+/// weights from the same -c d + 2 r_e. With gain 1, MADDPG learns something else.
+#[test]
+fn the_control_arm_is_maddpg_e_with_c_equal_to_one() {
+    let train = |alg: Algorithm, gain: f64| {
+        let mut cfg = quick(alg, 12);
+        cfg.reward.env_gain = gain;
+        cfg.emotion.timing = maddpg_e::config::Timing::Causal;
+        (cfg.emotion.phi, cfg.emotion.delta, cfg.emotion.omega) = (0.0, 0.0, 0.0);
+        let mut tr = Trainer::new(cfg).unwrap();
+        while !tr.finished() {
+            tr.run(100).unwrap();
+        }
+        let rows = tr.take_rows();
+        assert!(tr.updates() > 0);
+        (actions_of(&tr), rows)
+    };
+    let (e_acts, e_rows) = train(Algorithm::MaddpgE, 1.0);
+    assert!(
+        e_rows.iter().all(|r| r.c == 1.0 && r.e == 0),
+        "C = 1 throughout"
+    );
+    let (control, c_rows) = train(Algorithm::Maddpg, 2.0);
+    assert_eq!(e_acts, control);
+    let scores = |rows: &[maddpg_e::metrics::MetricRow]| -> Vec<(f64, f64)> {
+        rows.iter().map(|r| (r.score, r.return_ext)).collect()
+    };
+    assert_eq!(scores(&e_rows), scores(&c_rows));
+    let (plain, _) = train(Algorithm::Maddpg, 1.0);
+    assert_ne!(plain, control, "env_gain changes what MADDPG learns");
+}
+
 fn actions_of(tr: &Trainer) -> Vec<f32> {
     let ev = tr.evaluate(1, 9, true).unwrap();
     let mut obs = vec![0.25f32; OBS];

@@ -89,7 +89,9 @@ fn every_comparison_in_results_regathers_to_the_same_files() {
                 let cfg: serde_json::Value =
                     serde_json::from_slice(&std::fs::read(run.join("config.json")).unwrap())
                         .unwrap();
-                assert_eq!(&cfg["train"]["algorithm"], algo, "{}", run.display());
+                if algo != "maddpg-2re" {
+                    assert_eq!(&cfg["train"]["algorithm"], algo, "{}", run.display());
+                }
                 assert_eq!(&cfg["train"]["seed"], seed, "{}", run.display());
                 assert_eq!(cfg["task"]["start"], req["experiment"], "{}", run.display());
                 assert_eq!(
@@ -99,6 +101,12 @@ fn every_comparison_in_results_regathers_to_the_same_files() {
                     run.display()
                 );
                 let mut base = req["config"].clone();
+                // The map's control arm is MADDPG with reward.env_gain doubled.
+                if algo == "maddpg-2re" {
+                    assert_eq!(cfg["train"]["algorithm"], "maddpg", "{}", run.display());
+                    let gain = base["reward"]["env_gain"].as_f64().unwrap_or(1.0);
+                    base["reward"]["env_gain"] = serde_json::json!(2.0 * gain);
+                }
                 base["train"]["algorithm"] = cfg["train"]["algorithm"].clone();
                 base["train"]["seed"] = cfg["train"]["seed"].clone();
                 assert_eq!(
@@ -157,6 +165,61 @@ fn the_page_ships_the_reference_gather_wrote() {
         shipped, paper,
         "a shipped paper-scale reference has no comparison"
     );
+}
+
+#[test]
+fn the_page_ships_the_map_that_the_cells_give() {
+    let cells: Vec<PathBuf> = comparisons()
+        .into_iter()
+        .filter(|d| {
+            let n = d.file_name().unwrap().to_string_lossy().into_owned();
+            n.starts_with("map-") && d.join("pairs.csv").exists()
+        })
+        .collect();
+    let shipped = root().join("www/public/map");
+    if cells.is_empty() {
+        assert!(
+            !shipped.join("index.json").exists(),
+            "a shipped map has no cells"
+        );
+        return;
+    }
+    let out = std::env::temp_dir().join(format!("maddpg-e-map-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let made = Command::new(BIN)
+        .arg("map")
+        .args(&cells)
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert!(
+        made.status.success(),
+        "{}",
+        String::from_utf8_lossy(&made.stderr)
+    );
+    let mut files: Vec<String> = std::fs::read_dir(&out)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    files.sort();
+    let mut there: Vec<String> = std::fs::read_dir(&shipped)
+        .unwrap()
+        .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+        .collect();
+    there.sort();
+    assert_eq!(
+        files, there,
+        "run `make reference` after the map's cells change"
+    );
+    for f in &files {
+        assert_eq!(
+            std::fs::read(out.join(f)).unwrap(),
+            std::fs::read(shipped.join(f)).unwrap(),
+            "www/public/map/{f}: run `make reference`"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&out);
 }
 
 /// Every run's config in `results/{prefix}-E`, the three starts.

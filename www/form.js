@@ -29,6 +29,8 @@ export function fitStart() {
 export function applyUrl(o) {
   if (o.algo) $('algorithm').value = o.algo;
   if (o.exp) $('experiment').value = o.exp;
+  if (o.target) $('target').value = o.target;
+  if (o.reward) $('reward').value = o.reward;
   if (o.chasers) $('chasers').value = o.chasers;
   fitStart();
   if (o.preset) $('preset').value = o.preset;
@@ -53,6 +55,9 @@ function sliderValue(key, urlSliders) {
 export function writeUrl(urlSliders) {
   const v = {
     algo: $('algorithm').value, exp: $('experiment').value, preset: $('preset').value,
+    // The calibrated task is the default: no key (a link from before these controls reads the same).
+    target: $('target').value === 'evade' ? null : $('target').value,
+    reward: $('reward').value === 'dense' ? null : $('reward').value,
     seed: $('seed').value, speed: $('speed').value, chasers: $('chasers').value,
     teacher: $('teacher').checked ? '1' : null, // off is the default: no key
   };
@@ -65,9 +70,11 @@ export function overrides(urlSliders, algorithm = $('algorithm').value) {
   const seed = Number($('seed').value);
   const o = {
     train: { algorithm, seed },
-    task: { start: $('experiment').value },
+    task: { start: $('experiment').value, target: $('target').value },
     world: { chasers: Number($('chasers').value) },
   };
+  // The sparse reward is eq. 5 without its distance term: only r1-r4 (reward.distance_coef = 0).
+  if ($('reward').value === 'sparse') o.reward = { distance_coef: 0 };
   for (const [key, path] of SLIDERS) {
     const v = sliderValue(key, urlSliders);
     if (v != null && v !== '') setPath(o, path, Number(v));

@@ -3,12 +3,13 @@
 // One concern per module, each handed the state: form.js (the controls and the address; url.js
 // checks a link), runs.js (the workers), messages.js (what their messages do), view.js (the
 // arena's animation), steer.js (play mode's input), charts.js, reference.js (the shipped
-// curves), paper.js (the paper-scale results), explainer.js (eqs. 10-14 for one episode),
+// curves), paper.js (the paper-scale results), map.js (where the emotion reward helps), explainer.js (eqs. 10-14 for one episode),
 // sandbox.js, controls.js (sliders, the presets table, downloads).
 import { MSG } from './protocol.js';
 import { Charts } from './charts.js';
 import { SLIDERS, checkParams, setPath } from './url.js';
-import { loadReference, describe } from './reference.js';
+import { loadReference, describe, referenceName } from './reference.js';
+import { showMap } from './map.js';
 import { showPaperScale } from './paper.js';
 import { renderExplainer } from './explainer.js';
 import { Sandbox } from './sandbox.js';
@@ -38,6 +39,7 @@ const state = {
   rafIntervals: [],
   reference: null,
   paper: null, // the paper-scale charts by experiment (paper.js)
+  map: null, // the map's index once drawn (map.js)
   dropped: arrival.dropped, // what the link had that the page cannot use, named once
   urlSliders: arrival.ok.sliders, // slider values from the address, until sliders exist
 };
@@ -88,7 +90,7 @@ async function loadPretrained() {
 }
 
 async function showReference() {
-  state.reference = await loadReference($('experiment').value);
+  state.reference = await loadReference(referenceName($('experiment').value, $('target').value, $('reward').value));
   state.charts.setReference(state.reference);
   state.charts.redraw();
   markFirstChart();
@@ -133,9 +135,11 @@ function wireRunControls() {
     showTeacher();
     restart();
   });
-  $('experiment').addEventListener('change', () => {
-    if (restart()) showReference();
-  });
+  for (const id of ['experiment', 'target', 'reward']) {
+    $(id).addEventListener('change', () => {
+      if (restart()) showReference();
+    });
+  }
   $('chasers').addEventListener('change', () => {
     const exp = $('experiment').value;
     fitStart();
@@ -211,6 +215,17 @@ wireFilesAndViews();
 startRuns(state, onMessage);
 showReference();
 showPaperScale($('paper-charts')).then((p) => { state.paper = p; });
+// A click on a map cell sets the controls to its task and loads its curves.
+showMap($('map'), ({ target, reward, start }) => {
+  $('target').value = target;
+  $('reward').value = reward;
+  $('experiment').value = start;
+  fitStart();
+  if (restart()) showReference();
+}).then((m) => {
+  state.map = m;
+  state.mapMs = performance.now(); // make bench-first-chart reports it beside the first chart
+});
 // Competent chasers in the first second, unless the link names an algorithm (a run from
 // scratch) or another preset.
 if (!arrival.ok.algo && $('preset').value === 'browser') loadPretrained();

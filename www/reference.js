@@ -2,10 +2,19 @@
 // seeds (`maddpg-e compare --gather` writes reference.json; `make reference` copies it here),
 // so that the charts show what MADDPG, MADDPG-ICM and MADDPG-E give before anything is trained.
 
-/** The reference for `experiment`, or null when none ships with the page. */
-export async function loadReference(experiment) {
+/**
+ * The reference file of the controls' task: `reference/E.json` for the calibrated task (the
+ * evading target, eq. 5's reward), else the map's cell `map/TARGET-REWARD-E.json` (map.js).
+ */
+export function referenceName(experiment, target = 'evade', reward = 'dense') {
+  return target === 'evade' && reward === 'dense' ? `reference/${experiment}` : `map/${target}-${reward}-${experiment}`;
+}
+
+/** The reference `name` (`reference/fixed1`, `paper-random`...), or null when none ships with the page. */
+export async function loadReference(name) {
+  const path = name.includes('/') ? name : `reference/${name}`;
   try {
-    const res = await fetch(`./reference/${experiment}.json`);
+    const res = await fetch(`./${path}.json`);
     if (!res.ok) return null;
     return await res.json();
   } catch {
@@ -15,7 +24,7 @@ export async function loadReference(experiment) {
 
 /** One sentence on what the reference is; the command that made it goes in a tooltip. */
 export function describe(ref) {
-  if (!ref) return 'No reference run ships for this experiment yet: the charts show your run only.';
+  if (!ref) return 'No reference run ships for this task yet: the charts show your run only.';
   const a = Object.values(ref.algorithms)[0];
   // A reference made with the opt-in teacher (`compare --teacher`) says so.
   const taught = / --teacher\b/.test(ref.source) ? ', trained with the scripted teacher (not in the paper)' : '';

@@ -1,4 +1,4 @@
-// URL state: algorithm, experiment, preset, seed, speed, the teacher and the slider values live in the
+// URL state: algorithm, experiment, target, reward, preset, seed, speed, the teacher and the slider values live in the
 // address, so that a link reproduces a run. Every parameter is checked on arrival: a value that
 // is not allowed is replaced by its default, the page works, and one notice names each dropped
 // parameter and what it allows. No visitor ever sees a JSON position.
@@ -26,7 +26,9 @@ export function setPath(obj, path, value) {
 }
 
 /** URL keys of the select controls: each allows the values of its <select> in the page. */
-const SELECTS = { algo: 'algorithm', exp: 'experiment', preset: 'preset', speed: 'speed', chasers: 'chasers' };
+const SELECTS = {
+  algo: 'algorithm', exp: 'experiment', preset: 'preset', speed: 'speed', chasers: 'chasers', target: 'target', reward: 'reward',
+};
 
 const TEXT_MAX = 40; // a value longer than this is shortened in the notice
 

@@ -179,6 +179,7 @@ impl Config {
         c.range("reward.bound_start", r.bound_start, 0.0, w.arena_half, true);
         c.range("reward.bound_scale", r.bound_scale, 0.0, 1000.0, false);
         c.range("reward.distance_coef", r.distance_coef, 0.0, 10.0, false);
+        c.range("reward.env_gain", r.env_gain, 0.0, 10.0, false);
     }
 
     /// Eqs. 10-14's weights and rho's clamp.

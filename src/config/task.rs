@@ -235,6 +235,11 @@ pub struct RewardConfig {
     pub distance_coef: f64,
     /// Team or individual reward for the critics; SPEC 2: team.
     pub mode: RewardMode,
+    /// What the critics learn from counts r_e (r1-r4) this many times: -c d + g r_e, plus any
+    /// intrinsic part. Eq. 5: 1. With 2 it is what MADDPG-E learns from when C = 1 (eq. 13's
+    /// r_em = C r_e), the control arm of the map (`compare --algos maddpg-2re`). The episode's
+    /// reported return and score do not change.
+    pub env_gain: f64,
 }
 
 impl Default for RewardConfig {
@@ -248,6 +253,7 @@ impl Default for RewardConfig {
             bound_scale: 10.0,
             distance_coef: 0.1,
             mode: RewardMode::Team,
+            env_gain: 1.0,
         }
     }
 }

@@ -12,6 +12,8 @@
 //! | `icm_bonus_candle_us` | the same on candle (`train.icm.fast = false`), microseconds |
 //! | `icm_update_ms` | one update of the three curiosity modules at batch 1024 (fast engine), milliseconds |
 //! | `icm_update_candle_ms` | the same on candle, milliseconds |
+//! | `update_gflops` | GFLOP/s the update round reaches at batch 1024 (its matmul FLOPs, [`roofline`](crate::experiments::roofline), times its rate) |
+//! | `peak_gflops` | the core's f32 multiply-add peak, measured in the same run by a microbenchmark ([`roofline::fma_peak_gflops`](crate::experiments::roofline::fma_peak_gflops)) |
 //!
 //! The clock is passed in (wasm32 has no `std::time::Instant`); `scale` multiplies every
 //! workload (1.0: a few seconds per part natively).
@@ -38,7 +40,7 @@ use crate::learn::trainer::Trainer;
 use crate::rng::Rng;
 
 /// The keys every benchmark file holds.
-pub const KEYS: [&str; 8] = [
+pub const KEYS: [&str; 10] = [
     "env_steps_per_s",
     "update_rounds_per_s",
     "act_us",
@@ -47,6 +49,8 @@ pub const KEYS: [&str; 8] = [
     "icm_bonus_candle_us",
     "icm_update_ms",
     "icm_update_candle_ms",
+    "update_gflops",
+    "peak_gflops",
 ];
 
 /// The batch sizes whose update rounds are timed.
@@ -205,6 +209,12 @@ pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
     let (rounds, act_us, rb) =
         time_learners(&cfg, 100.0 * scale, 20_000.0 * scale, &mut rng, clock)?;
     let calls = at_least(20_000.0 * scale, 10);
+    // The roofline: what the round at batch 1024 achieves against the core's measured peak.
+    let round_flops =
+        crate::experiments::roofline::update_round_flops(team, cfg.train.hidden, 1024);
+    let update_gflops = round_flops * rounds["1024"].as_f64().unwrap_or(0.0) / 1e9;
+    let peak_gflops =
+        crate::experiments::roofline::fma_peak_gflops(clock, (1.0 * scale).max(0.02), 5);
 
     // The curiosity bonus of one step, computed at every environment step of MADDPG-ICM.
     let mut icm = Icm::new(&cfg.train.icm, team, true, &mut rng)?;
@@ -256,6 +266,13 @@ pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
         "icm_bonus_candle_us": icm_bonus_candle_us,
         "icm_update_ms": icm_update_ms,
         "icm_update_candle_ms": icm_update_candle_ms,
+        "update_gflops": update_gflops,
+        "peak_gflops": peak_gflops,
+        "roofline": {
+            "update_gflop_per_round": round_flops / 1e9,
+            "fraction_of_peak": update_gflops / peak_gflops.max(1e-9),
+            "peak_kernel": crate::experiments::roofline::peak_kernel(),
+        },
         "workload": { "env_steps": steps, "act_calls": calls, "episodes": episodes, "scale": scale },
     }))
 }

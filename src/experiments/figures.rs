@@ -41,11 +41,13 @@ pub(crate) fn font() -> Result<()> {
     .map_err(Error::Input)
 }
 
-/// The paper's colours (Figures 5-11: MADDPG-E green, MADDPG-ICM red, MADDPG blue), the page's.
+/// The paper's colours (Figures 5-11: MADDPG-E green, MADDPG-ICM red, MADDPG blue), the page's;
+/// the map's control arm (MADDPG, r_e twice) grey.
 fn colour(algorithm: &str) -> RGBColor {
     match algorithm {
         "maddpg-e" => RGBColor(30, 142, 62),
         "maddpg-icm" => RGBColor(192, 57, 43),
+        "maddpg-2re" => RGBColor(110, 110, 110),
         _ => RGBColor(31, 95, 191),
     }
 }
@@ -273,4 +275,104 @@ pub fn write_all(
         });
     }
     Ok(written)
+}
+
+/// `emotion-blocks.svg` (issue 30): per MADDPG-E run, eq. 14's C per 1,000 episodes (median, a
+/// band from the 5th to the 95th percentile) above, the fraction of episodes with E = 1 below.
+pub fn emotion_blocks(
+    dir: &Path,
+    runs: &[(String, u64, Vec<crate::experiments::emotion_blocks::Block>)],
+    title: &str,
+) -> Result<PathBuf> {
+    font()?;
+    let svg = dir.join("emotion-blocks.svg");
+    {
+        let root = SVGBackend::new(&svg, (900, 700)).into_drawing_area();
+        root.fill(&WHITE).map_err(plot_err)?;
+        let rows = root.split_evenly((2, 1));
+        let xmax = runs
+            .iter()
+            .flat_map(|r| r.2.iter().map(|b| (b.first_episode + b.episodes) as f64))
+            .fold(1.0, f64::max);
+        let all = || runs.iter().flat_map(|r| r.2.iter());
+        let (lo, hi) = range(all().flat_map(|b| [b.c_p05, b.c_p95]));
+        let palette = |k: usize| Palette99::pick(k).to_rgba();
+        let mut chart = ChartBuilder::on(&rows[0])
+            .caption(
+                format!("{title}: C per 1,000 episodes (median, 5-95 %)"),
+                ("sans-serif", 18),
+            )
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..xmax, lo..hi)
+            .map_err(plot_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("episode")
+            .y_desc("C")
+            .draw()
+            .map_err(plot_err)?;
+        for (k, (_, seed, bs)) in runs.iter().enumerate() {
+            let mid = |b: &crate::experiments::emotion_blocks::Block| {
+                b.first_episode as f64 + b.episodes as f64 / 2.0
+            };
+            let poly: Vec<(f64, f64)> = bs
+                .iter()
+                .map(|b| (mid(b), b.c_p95))
+                .chain(bs.iter().rev().map(|b| (mid(b), b.c_p05)))
+                .filter(|p| p.1.is_finite())
+                .collect();
+            let c = palette(k);
+            chart
+                .draw_series(std::iter::once(Polygon::new(poly, c.mix(0.12).filled())))
+                .map_err(plot_err)?;
+            chart
+                .draw_series(LineSeries::new(
+                    bs.iter()
+                        .filter(|b| b.c_median.is_finite())
+                        .map(|b| (mid(b), b.c_median)),
+                    c.stroke_width(2),
+                ))
+                .map_err(plot_err)?
+                .label(format!("seed {seed}"))
+                .legend(move |(x, y)| {
+                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
+                });
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(plot_err)?;
+        let mut chart = ChartBuilder::on(&rows[1])
+            .caption("fraction of episodes with E = 1", ("sans-serif", 18))
+            .margin(10)
+            .x_label_area_size(35)
+            .y_label_area_size(60)
+            .build_cartesian_2d(0.0..xmax, 0.0..1.0)
+            .map_err(plot_err)?;
+        chart
+            .configure_mesh()
+            .x_desc("episode")
+            .y_desc("E = 1")
+            .draw()
+            .map_err(plot_err)?;
+        for (k, (_, _, bs)) in runs.iter().enumerate() {
+            chart
+                .draw_series(LineSeries::new(
+                    bs.iter().map(|b| {
+                        (
+                            b.first_episode as f64 + b.episodes as f64 / 2.0,
+                            b.e_fraction,
+                        )
+                    }),
+                    palette(k).stroke_width(2),
+                ))
+                .map_err(plot_err)?;
+        }
+        root.present().map_err(plot_err)?;
+    }
+    Ok(svg)
 }

@@ -166,6 +166,7 @@ pub fn mean_std(xs: &[f64]) -> (f64, f64) {
 }
 
 /// One algorithm's runs, each by its curve (the figures' and the reference's input).
+#[derive(Clone)]
 pub struct Series<'a> {
     pub algorithm: &'a str,
     pub curves: Vec<&'a Curve>,

@@ -1,5 +1,5 @@
 //! Argument parsing and dispatch, one file per command (`rollout.rs`, `train.rs`, `compare.rs`,
-//! `eval.rs`, `bench.rs`). Errors are printed as one line; the exit code is non-zero.
+//! `eval.rs`, `bench.rs`, `map.rs`). Errors are printed as one line; the exit code is non-zero.
 
 use std::path::PathBuf;
 
@@ -30,6 +30,9 @@ enum Command {
     Eval(crate::eval::EvalArgs),
 
     Bench(crate::bench::BenchArgs),
+
+    /// Issue 30's map from its gathered cells (results/map-*): the page's index and table.
+    Map(crate::map::MapArgs),
 }
 
 /// How a run's config is made: the preset, then --config, then the flags, then each --set.
@@ -143,6 +146,7 @@ fn run(cmd: Command) -> Result<i32, Error> {
         Command::Compare(a) => crate::compare::run(a),
         Command::Eval(a) => crate::eval::run(a),
         Command::Bench(a) => crate::bench::run(a),
+        Command::Map(a) => crate::map::run(a),
     }
 }
 

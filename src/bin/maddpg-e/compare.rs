@@ -46,6 +46,21 @@ fn config_from_json<'de, D: serde::Deserializer<'de>>(d: D) -> Result<Config, D:
 /// The paper's order: MADDPG-E, MADDPG-ICM, MADDPG.
 pub const ALL_ALGOS: [&str; 3] = ["maddpg-e", "maddpg-icm", "maddpg"];
 
+/// The map's control arm (issue 30): plain MADDPG whose critics count r_e twice
+/// (`reward.env_gain` doubled), what MADDPG-E learns from when eq. 13's C is 1.
+pub const CONTROL: &str = "maddpg-2re";
+
+/// What `--algos` may name: the three algorithms, then the control.
+pub const ALL_ARMS: [&str; 4] = ["maddpg-e", "maddpg-icm", "maddpg", CONTROL];
+
+/// An arm's algorithm, and the factor on `reward.env_gain` (2 for the control, else 1).
+fn arm(name: &str) -> Result<(Algorithm, f64), Error> {
+    match name {
+        CONTROL => Ok((Algorithm::Maddpg, 2.0)),
+        other => Ok((Algorithm::parse(other)?, 1.0)),
+    }
+}
+
 /// `1-5`, `11,12,13`, or a mix (`1-3,7`): distinct seeds in the order given.
 pub fn parse_seeds(text: &str) -> Result<Vec<u64>, Error> {
     let bad = |part: &str, why: &str| {
@@ -83,14 +98,14 @@ pub fn parse_seeds(text: &str) -> Result<Vec<u64>, Error> {
     Ok(out)
 }
 
-/// `maddpg,maddpg-e` and so on; each must be one of [`ALL_ALGOS`], none twice.
+/// `maddpg,maddpg-e` and so on; each must be one of [`ALL_ARMS`], none twice.
 pub fn parse_algos(text: &str) -> Result<Vec<String>, Error> {
     let mut out: Vec<String> = Vec::new();
     for a in text.split(',').map(str::trim) {
-        if Algorithm::parse(a).is_err() {
+        if arm(a).is_err() {
             return Err(Error::Input(format!(
-                "--algos {text}: `{a}` is not one of {}",
-                ALL_ALGOS.join(", ")
+                "--algos {text}: `{a}` is not one of {} ({CONTROL}: MADDPG with r_e counted twice)",
+                ALL_ARMS.join(", ")
             )));
         }
         if out.iter().any(|x| x == a) {
@@ -107,12 +122,22 @@ impl Request {
     /// The config of one run.
     pub fn run_config(&self, algo: &str, seed: u64) -> Result<Config, Error> {
         let mut c = self.config.clone();
-        c.train.algorithm = Algorithm::parse(algo)?;
+        let (algorithm, gain) = arm(algo)?;
+        c.train.algorithm = algorithm;
+        c.reward.env_gain *= gain;
         c.task.start = Start::parse(&self.experiment)?;
         c.train.episodes = self.episodes;
         c.train.seed = seed;
         c.validate()?;
         Ok(c)
+    }
+
+    /// Every run's config, in [`Request::runs`] order.
+    fn run_configs(&self) -> Result<Vec<Config>, Error> {
+        self.runs()
+            .iter()
+            .map(|(a, s)| self.run_config(a, *s))
+            .collect()
     }
 
     fn runs(&self) -> Vec<(String, u64)> {
@@ -173,18 +198,15 @@ pub(crate) fn request_base(r: &Request) -> Result<Config, Error> {
 
 /// Runs the comparison in this process, `jobs` runs at a time, then gathers it.
 pub fn run_local(req: &Request, out: &Path, jobs: usize, existing: Existing) -> Result<i32, Error> {
-    req.save(out, existing)?;
     let runs = req.runs();
+    // Every run's config, made (and so validated) before anything is written or starts.
+    let configs = req.run_configs()?;
+    req.save(out, existing)?;
     let run_existing = if existing == Existing::Replace {
         Existing::Replace
     } else {
         Existing::Resume
     };
-    // Every run's config, made (and so validated) before anything starts.
-    let configs = runs
-        .iter()
-        .map(|(a, s)| req.run_config(a, *s))
-        .collect::<Result<Vec<Config>, Error>>()?;
     run::catch_signals();
     let total = (runs.len() * req.episodes) as u64;
     let (multi, overall, per_run) = progress_bars(total);
@@ -321,6 +343,7 @@ impl Tally {
 /// The `train` line of every run, for GNU parallel or a Slurm array; writes the request so that
 /// `--gather` and `--resume` know it.
 pub fn plan(req: &Request, out: &Path, existing: Existing) -> Result<Vec<String>, Error> {
+    req.run_configs()?;
     req.save(out, existing)?;
     let exe = std::env::current_exe()?;
     let abs = std::fs::canonicalize(out)?;
@@ -329,8 +352,16 @@ pub fn plan(req: &Request, out: &Path, existing: Existing) -> Result<Vec<String>
         .runs()
         .into_iter()
         .map(|(a, s)| {
+            // The control is MADDPG with reward.env_gain doubled.
+            let (algo, gain) = match arm(&a) {
+                Ok((alg, g)) if g != 1.0 => (
+                    alg.name().to_string(),
+                    format!(" --set reward.env_gain={}", g * req.config.reward.env_gain),
+                ),
+                _ => (a.clone(), String::new()),
+            };
             format!(
-                "{} train --preset {} --config {} --algo {a} --experiment {} --episodes {} --seed {s} --resume --out {}",
+                "{} train --preset {} --config {} --algo {algo}{gain} --experiment {} --episodes {} --seed {s} --resume --out {}",
                 q(&exe),
                 req.preset,
                 q(&abs.join("config.json")),

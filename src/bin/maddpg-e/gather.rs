@@ -4,17 +4,19 @@
 use std::path::{Path, PathBuf};
 
 use maddpg_e::experiments::curve::{parse_episodes, Curve};
+use maddpg_e::experiments::emotion_blocks::RunBlocks;
 use maddpg_e::experiments::summary::{self, RunSummary, Series};
-use maddpg_e::experiments::{field, figures};
+use maddpg_e::experiments::{emotion_blocks, field, figures};
 use maddpg_e::Error;
 
-use crate::compare::{request_base, Request, ALL_ALGOS};
+use crate::compare::{request_base, Request, ALL_ALGOS, ALL_ARMS};
 use crate::run;
 
-/// The run folders under `out` (`<algo>/seed<k>`), in the paper's algorithm order, seeds ascending.
+/// The run folders under `out` (`<algo>/seed<k>`), in the paper's algorithm order then the
+/// control, seeds ascending.
 fn run_folders(out: &Path) -> Vec<(String, u64, PathBuf)> {
     let mut found = Vec::new();
-    for algo in ALL_ALGOS {
+    for algo in ALL_ARMS {
         let Ok(entries) = std::fs::read_dir(out.join(algo)) else {
             continue;
         };
@@ -64,11 +66,12 @@ pub fn gather(out: &Path) -> Result<(), Error> {
         let s = run::read_summary(&dir)?;
         let curve = load_curve(&dir)?;
         let greedy = s["greedy_success"].as_f64().unwrap_or(f64::NAN);
-        runs.push(
-            RunSummary::from_curve(&curve, greedy)
-                .map_err(|e| Error::Input(format!("{}: {e}", dir.display())))?
-                .with_run(&s),
-        );
+        let mut summary = RunSummary::from_curve(&curve, greedy)
+            .map_err(|e| Error::Input(format!("{}: {e}", dir.display())))?
+            .with_run(&s);
+        // The arm's name: the control's curve says `maddpg`, its folder `maddpg-2re`.
+        summary.algorithm = algo.clone();
+        runs.push(summary);
         curves.push((algo, curve));
     }
     if runs.is_empty() {
@@ -125,9 +128,14 @@ pub fn gather(out: &Path) -> Result<(), Error> {
     run::write_atomic(out, "pairs.csv", field::pairs_csv(&pairs).as_bytes())?;
     let marl = serde_json::to_string_pretty(&field::marl_eval_json(&runs)).expect("JSON");
     run::write_atomic(out, "marl-eval.json", (marl + "\n").as_bytes())?;
-    let md = summary::summary_md(&algos, &runs, &command) + &field::field_md(&fields, &pairs);
+    let blocks = emotion_blocks(out)?;
+    let md = summary::summary_md(&algos, &runs, &command)
+        + &field::field_md(&fields, &pairs)
+        + &blocks
+            .as_ref()
+            .map_or(String::new(), |b| emotion_blocks::blocks_md(b));
     run::write_atomic(out, "summary.md", md.as_bytes())?;
-    let series: Vec<Series> = ALL_ALGOS
+    let series: Vec<Series> = ALL_ARMS
         .iter()
         .filter(|a| curves.iter().any(|(x, _)| x == *a))
         .map(|a| Series {
@@ -139,10 +147,24 @@ pub fn gather(out: &Path) -> Result<(), Error> {
                 .collect(),
         })
         .collect();
+    // The page's reference curves are the three algorithms' (the control is the map's alone).
+    let algorithms: Vec<Series> = series
+        .iter()
+        .filter(|s| ALL_ALGOS.contains(&s.algorithm))
+        .cloned()
+        .collect();
     let reference =
-        maddpg_e::experiments::reference::reference_json(experiments[0], &command, &series);
+        maddpg_e::experiments::reference::reference_json(experiments[0], &command, &algorithms);
     run::write_atomic(out, "reference.json", (reference + "\n").as_bytes())?;
-    let figs = figures::write_all(out, &series, &algos, experiments[0]);
+    let figs = figures::write_all(out, &series, &algos, experiments[0]).and_then(|f| {
+        match &blocks {
+            Some(b) if !b.is_empty() => {
+                figures::emotion_blocks(out, b, &format!("MADDPG-E, {}", experiments[0]))?;
+            }
+            _ => {}
+        }
+        Ok(f)
+    });
     eprintln!(
         "compare: {} finished runs summarised in {}/summary.md{}",
         runs.len(),
@@ -156,4 +178,41 @@ pub fn gather(out: &Path) -> Result<(), Error> {
     print!("{summary_csv}");
     // The summary is written first, so a figure that cannot be drawn loses nothing.
     figs.map(|_| ())
+}
+
+/// What the emotion module did in each finished MADDPG-E run (`emotion-blocks.csv`): computed
+/// from the runs' `episodes.csv` when every one has it, else read from the file an earlier
+/// gather wrote (a clone holds no per-episode CSVs; nothing computed is lost).
+fn emotion_blocks(out: &Path) -> Result<Option<RunBlocks>, Error> {
+    let file = out.join("emotion-blocks.csv");
+    let runs: Vec<(u64, PathBuf)> = run_folders(out)
+        .into_iter()
+        .filter(|(a, _, d)| a == "maddpg-e" && d.join(run::SUMMARY).exists())
+        .map(|(_, s, d)| (s, d))
+        .collect();
+    if runs.is_empty() {
+        return Ok(None);
+    }
+    if runs.iter().all(|(_, d)| d.join(run::EPISODES).exists()) {
+        let mut all = Vec::new();
+        for (seed, dir) in runs {
+            let p = dir.join(run::EPISODES);
+            let text = std::fs::read_to_string(&p)
+                .map_err(|e| Error::Input(format!("cannot read {}: {e}", p.display())))?;
+            let (c, e) = emotion_blocks::c_and_e(&text)
+                .map_err(|e| Error::Input(format!("{}: {e}", p.display())))?;
+            all.push(("maddpg-e".to_string(), seed, emotion_blocks::blocks(&c, &e)));
+        }
+        let csv = emotion_blocks::blocks_csv(&all);
+        run::write_atomic(out, "emotion-blocks.csv", csv.as_bytes())?;
+        // The summary reads the file's rounded numbers, as a gather without the runs' episodes
+        // does, so that both write the same summary.md.
+        return emotion_blocks::parse_blocks_csv(&csv).map(Some);
+    }
+    match std::fs::read_to_string(&file) {
+        Ok(text) => emotion_blocks::parse_blocks_csv(&text)
+            .map(Some)
+            .map_err(|e| Error::Input(format!("{}: {e}", file.display()))),
+        Err(_) => Ok(None),
+    }
 }

@@ -14,6 +14,8 @@ mod eval;
 #[cfg(not(target_arch = "wasm32"))]
 mod gather;
 #[cfg(not(target_arch = "wasm32"))]
+mod map;
+#[cfg(not(target_arch = "wasm32"))]
 mod rollout;
 #[cfg(not(target_arch = "wasm32"))]
 mod run;

@@ -51,7 +51,7 @@ impl Trainer {
         match intrinsic {
             // Stored now: one-step returns whose reward is known.
             Some(intrinsic) => {
-                let rew = self.critic_rewards(&ext, &intrinsic);
+                let rew = self.critic_rewards(&ext, &env, &intrinsic);
                 let t = Transition {
                     obs: &self.obs,
                     act,
@@ -83,7 +83,7 @@ impl Trainer {
             .iter()
             .map(|p| {
                 let intrinsic: Vec<f64> = p.env.iter().map(|e| coef * e).collect();
-                self.critic_rewards(&p.ext, &intrinsic)
+                self.critic_rewards(&p.ext, &p.env, &intrinsic)
             })
             .collect();
         self.store_returns(&pending, &rews);
@@ -103,10 +103,14 @@ impl Trainer {
         }
     }
 
-    /// What each critic learns from (SPEC 2): the team mean R(t) for all, or each its own R_i.
-    fn critic_rewards(&self, ext: &[f64], intrinsic: &[f64]) -> Vec<f32> {
+    /// What each critic learns from (SPEC 2): the team mean R(t) for all, or each its own R_i;
+    /// `reward.env_gain` g counts r_e g times (eq. 5: g = 1, `ext` holds it once).
+    fn critic_rewards(&self, ext: &[f64], env: &[f64], intrinsic: &[f64]) -> Vec<f32> {
         let n = ext.len();
-        let total: Vec<f64> = ext.iter().zip(intrinsic).map(|(e, i)| e + i).collect();
+        let extra = self.cfg.reward.env_gain - 1.0;
+        let total: Vec<f64> = (0..n)
+            .map(|k| ext[k] + extra * env[k] + intrinsic[k])
+            .collect();
         match self.cfg.reward.mode {
             RewardMode::Team => vec![(total.iter().sum::<f64>() / n as f64) as f32; n],
             RewardMode::Individual => total.iter().map(|&x| x as f32).collect(),

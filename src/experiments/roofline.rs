@@ -1,0 +1,163 @@
+//! The roofline of the update round (issue 32): the FLOPs one MADDPG update round does, from
+//! the nets' shapes, and the core's f32 multiply-add peak, measured by a microbenchmark in the
+//! same run, so that `bench` reports the fraction of the machine the round reaches.
+//!
+//! The count is the matmuls of the fast engine (`src/learn/maddpg/fast.rs`), two FLOPs per
+//! multiply-add; bias, ReLU, tanh, Adam and the soft updates are O(parameters + batch x width)
+//! and left out. Per chaser and batch row, with `fwd(D) = sum_k d_k d_(k+1)` for widths D:
+//! - critic step: the target actor forward (once per round for all critics), the target critic
+//!   forward, the critic forward and its backward for the weights (dW every layer, dA every
+//!   layer but the input's);
+//! - actor step: the actor forward, the critic forward at its action, the critic backward for its
+//!   input only (dA every layer), and the actor backward for the weights.
+//!
+//! ```
+//! use maddpg_e::experiments::roofline::update_round_flops;
+//! use maddpg_e::world::Team;
+//! // Three chasers, hidden 64, batch 1024: 64,512 multiply-adds per chaser and row (the test
+//! // in tests/experiments.rs counts them by hand), 0.396 GFLOP.
+//! let f = update_round_flops(Team::default(), 64, 1024);
+//! assert_eq!(f, 2.0 * 64_512.0 * 3.0 * 1024.0);
+//! ```
+
+use crate::env::world::Team;
+use crate::learn::maddpg::{actor_dims, critic_dims};
+
+/// Multiply-adds of a forward pass per row.
+fn fwd(d: &[usize]) -> usize {
+    d.windows(2).map(|w| w[0] * w[1]).sum()
+}
+
+/// Multiply-adds of a backward pass per row: dW of every layer if `params`, dA of every layer
+/// but the first, and the first's if `input`.
+fn bwd(d: &[usize], params: bool, input: bool) -> usize {
+    let da_inner: usize = d.windows(2).skip(1).map(|w| w[0] * w[1]).sum();
+    let first = d[0] * d[1];
+    usize::from(params) * fwd(d) + da_inner + usize::from(input) * first
+}
+
+/// FLOPs (2 per multiply-add) of one update round of `team`'s chasers at `batch`.
+pub fn update_round_flops(team: Team, hidden: usize, batch: usize) -> f64 {
+    let (a, c) = (actor_dims(team, hidden), critic_dims(team, hidden));
+    let critic_step = fwd(&a) + fwd(&c) + fwd(&c) + bwd(&c, true, false);
+    let actor_step = fwd(&a) + fwd(&c) + bwd(&c, false, true) + bwd(&a, true, false);
+    2.0 * ((critic_step + actor_step) * team.chasers * batch) as f64
+}
+
+/// Independent accumulators per kernel: enough to cover the FMA latency (4-5 cycles) times two
+/// issue ports.
+const ACC: usize = 12;
+
+/// `iters` rounds of one multiply-add on each of `ACC` vectors of 16 lanes, portable Rust (the
+/// compiler vectorises it with what the build targets; no FMA is assumed, so the multiply and
+/// the add count apart); returns a checksum.
+fn portable(iters: usize) -> f32 {
+    let mut acc = [[1.0f32; 16]; ACC];
+    let (m, a) = (0.999_999f32, 1e-7f32);
+    for _ in 0..iters {
+        for v in acc.iter_mut() {
+            for x in v.iter_mut() {
+                *x = *x * m + a;
+            }
+        }
+        std::hint::black_box(&mut acc);
+    }
+    acc.iter().flatten().sum()
+}
+
+#[cfg(target_arch = "x86_64")]
+mod x86 {
+    use super::ACC;
+    use std::arch::x86_64::*;
+
+    /// The same on AVX2 + FMA: `ACC` accumulators of 8 lanes.
+    #[target_feature(enable = "avx2,fma")]
+    pub unsafe fn avx2(iters: usize) -> f32 {
+        let (m, a) = (_mm256_set1_ps(0.999_999), _mm256_set1_ps(1e-7));
+        let mut acc = [_mm256_set1_ps(1.0); ACC];
+        for _ in 0..iters {
+            for v in acc.iter_mut() {
+                *v = _mm256_fmadd_ps(*v, m, a);
+            }
+        }
+        let mut out = [0f32; 8];
+        let mut s = _mm256_setzero_ps();
+        for v in acc {
+            s = _mm256_add_ps(s, v);
+        }
+        _mm256_storeu_ps(out.as_mut_ptr(), s);
+        out.iter().sum()
+    }
+
+    /// The same on AVX-512: `ACC` accumulators of 16 lanes.
+    #[target_feature(enable = "avx512f")]
+    pub unsafe fn avx512(iters: usize) -> f32 {
+        let (m, a) = (_mm512_set1_ps(0.999_999), _mm512_set1_ps(1e-7));
+        let mut acc = [_mm512_set1_ps(1.0); ACC];
+        for _ in 0..iters {
+            for v in acc.iter_mut() {
+                *v = _mm512_fmadd_ps(*v, m, a);
+            }
+        }
+        let mut s = _mm512_setzero_ps();
+        for v in acc {
+            s = _mm512_add_ps(s, v);
+        }
+        _mm512_reduce_add_ps(s)
+    }
+}
+
+/// Which kernel [`fma_peak_gflops`] ran: `avx512`, `avx2-fma` or `portable`.
+pub fn peak_kernel() -> &'static str {
+    #[cfg(target_arch = "x86_64")]
+    {
+        if std::arch::is_x86_feature_detected!("avx512f") {
+            return "avx512";
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            return "avx2-fma";
+        }
+    }
+    "portable"
+}
+
+/// One run of the widest kernel this core has: (FLOPs, checksum).
+fn kernel(iters: usize) -> (f64, f32) {
+    match peak_kernel() {
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: the feature was detected at run time just above.
+        "avx512" => ((iters * ACC * 16 * 2) as f64, unsafe { x86::avx512(iters) }),
+        #[cfg(target_arch = "x86_64")]
+        // SAFETY: as above.
+        "avx2-fma" => ((iters * ACC * 8 * 2) as f64, unsafe { x86::avx2(iters) }),
+        _ => ((iters * ACC * 16 * 2) as f64, portable(iters)),
+    }
+}
+
+/// The core's f32 multiply-add peak in GFLOP/s: the best of `repeats` runs of about `seconds`
+/// / `repeats` each of [`peak_kernel`]'s kernel, on the calling thread.
+pub fn fma_peak_gflops(clock: &dyn Fn() -> f64, seconds: f64, repeats: usize) -> f64 {
+    // Calibrate the iteration count on a short run first.
+    let mut iters = 1 << 12;
+    loop {
+        let t0 = clock();
+        std::hint::black_box(kernel(iters));
+        let dt = clock() - t0;
+        if dt > 0.01 || iters > 1 << 30 {
+            iters = ((iters as f64) * (seconds / repeats.max(1) as f64) / dt.max(1e-9)).max(1.0)
+                as usize;
+            break;
+        }
+        iters *= 4;
+    }
+    let mut best = 0f64;
+    for _ in 0..repeats.max(1) {
+        let t0 = clock();
+        let (flops, sum) = kernel(iters);
+        let dt = clock() - t0;
+        std::hint::black_box(sum);
+        best = best.max(flops / dt.max(1e-12) / 1e9);
+    }
+    best
+}

@@ -203,7 +203,7 @@ pub fn sequence(
     inputs: &[f64],
 ) -> crate::Result<Vec<f64>> {
     let w = SANDBOX_INPUTS.len();
-    if inputs.len() % w != 0 {
+    if !inputs.len().is_multiple_of(w) {
         return Err(crate::Error::Input(format!(
             "the sandbox takes {w} numbers per episode ({}), got {}",
             SANDBOX_INPUTS.join(", "),

@@ -123,7 +123,7 @@ pub fn write(
     base: &Path,
 ) -> Result<Vec<PathBuf>> {
     let len = frame_len(team);
-    if frames.len() < len || frames.len() % len != 0 {
+    if frames.len() < len || !frames.len().is_multiple_of(len) {
         return Err(Error::Input(format!(
             "a trajectory needs whole frames of {len} floats, got {}",
             frames.len()

@@ -159,7 +159,7 @@ impl Replay {
     pub fn from_raw(empty: Replay, data: Vec<f32>, next: usize) -> Result<Replay> {
         let (rec, capacity) = (empty.rec, empty.capacity);
         let len = data.len() / rec;
-        if data.len() % rec != 0
+        if !data.len().is_multiple_of(rec)
             || len > capacity
             || next >= capacity.max(1)
             || (len < capacity && next != len)

@@ -288,7 +288,8 @@ impl Trainer {
 
         // openai/maddpg: one round every `update_every` steps once the buffer holds enough.
         let t = &self.cfg.train;
-        if self.total_steps % t.update_every == 0 && self.replay.len() >= t.learning_starts {
+        if self.total_steps.is_multiple_of(t.update_every) && self.replay.len() >= t.learning_starts
+        {
             self.update()?;
         }
 

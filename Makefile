@@ -17,7 +17,7 @@ PY := $(VENV)/bin/python
 .PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm bench-scaling bench-ratios \
         test-browser tools-chromium tools-cluster test-cluster \
         mpe2-fixtures native bench-env bench-update bench-browser bench-first-chart reference results bench \
-        ablations map ladder mpe2-fixtures-commit rliable-fixtures rliable-fixtures-commit
+        ablations map map-paper ladder mpe2-fixtures-commit rliable-fixtures rliable-fixtures-commit
 
 serve: tools pkg
 	cd www && npx vite --port $(PORT)
@@ -160,6 +160,7 @@ reference:
 	    echo "reference: $$d skipped"; continue; fi; \
 	  cp $$d/reference.json www/public/reference/$$(basename $$d).json; done
 	@cells=""; for d in results/map-*; do [ -f $$d/compare.json ] || continue; \
+	  case $$d in *-paper) continue;; esac; \
 	  target/release/maddpg-e compare --gather $$d > /dev/null 2>&1 && cells="$$cells $$d" \
 	    || echo "reference: $$d has no finished run yet; skipped"; done; \
 	  [ -z "$$cells" ] || target/release/maddpg-e map $$cells --out www/public/map
@@ -234,6 +235,20 @@ map: tools-rust
 	    --seeds $(MAP_SEEDS) --algos maddpg-e,maddpg-icm,maddpg,maddpg-2re $$sets --out $$d --plan > /dev/null; \
 	  echo "map: $$name"; nice $(MAP_BIN) compare --resume $$d --jobs $(MAP_JOBS) > /dev/null; \
 	  done; done; done
+
+# The map's cells at the paper's scale (issue 30): the `paper` preset, report seeds 11-15, the three
+# algorithms, one resumable `compare` per cell in results/map-CELL-paper. MAP_PAPER names the
+# cells: the two where the browser-scale map differs most (docs/RESULTS.md), else the sparse
+# evading cell.
+MAP_PAPER ?= evade-sparse-random
+MAP_PAPER_SEEDS ?= 11-15
+map-paper: tools-rust
+	cargo build --release --quiet --bin maddpg-e
+	@for cell in $(MAP_PAPER); do IFS=- read -r t r s <<< "$$cell"; d=results/map-$$cell-paper; \
+	  sets="--set task.target=$$t"; [ $$r = sparse ] && sets="$$sets --set reward.distance_coef=0"; \
+	  [ -f $$d/compare.json ] || $(MAP_BIN) compare --preset paper --experiment $$s \
+	    --seeds $(MAP_PAPER_SEEDS) --algos maddpg-e,maddpg-icm,maddpg $$sets --out $$d --plan > /dev/null; \
+	  echo "map-paper: $$cell"; nice $(MAP_BIN) compare --resume $$d --jobs $(MAP_JOBS) > /dev/null; done
 
 # Issue 29's ladder of probe tasks: at the `paper` preset's scale, plain MADDPG on random starts,
 # rung by rung from MPE's forces to the calibrated task; then which of the browser preset's
@@ -345,7 +360,7 @@ bench-scaling: native
 	RAYON_NUM_THREADS=1 $(NATIVE_BIN) bench --only scaling --scale $(BENCH_SCALE) | tee target/bench/scaling.jsonl
 
 bench-browser: tools-chromium dist
-	node tests/browser/bench.mjs
+	node tests/browser/bench-seeds.mjs
 
 bench-first-chart: tools-chromium dist
 	node tests/browser/first-chart.mjs

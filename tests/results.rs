@@ -173,7 +173,7 @@ fn the_page_ships_the_map_that_the_cells_give() {
         .into_iter()
         .filter(|d| {
             let n = d.file_name().unwrap().to_string_lossy().into_owned();
-            n.starts_with("map-") && d.join("pairs.csv").exists()
+            n.starts_with("map-") && !n.ends_with("-paper") && d.join("pairs.csv").exists()
         })
         .collect();
     let shipped = root().join("www/public/map");

@@ -4,8 +4,9 @@
 // goal), or the preset's episodes run out. Reports env steps/s and update rounds/s, the wall
 // time to BENCH_REACH, and the 95th percentile of requestAnimationFrame intervals while
 // training. With BENCH_TO_END=1 the run goes on to its end and the report adds the lowest
-// rolling success after the first crossing (`min_after`): the issue's "stays above 40 % to the
-// end". A run with the opt-in teacher's demonstrations (TEACHER=1) would cross on the script's
+// rolling success after the first crossing (`min_after`: issue 29's "stays above 40 % to the
+// end") and the seconds from Train to the last episode (`end_seconds`, sampled each second).
+// bench-seeds.mjs runs it over several seeds (`make bench-browser`). A run with the opt-in teacher's demonstrations (TEACHER=1) would cross on the script's
 // episodes; `learners` gives the same from the full per-episode series over the windows of 100
 // that start after the last demonstration: the first episode at BENCH_REACH, its time (the
 // first sample past it), the lowest after it and the last.
@@ -26,6 +27,7 @@ try {
   await page.getByTestId('train').click();
   const toEnd = process.env.BENCH_TO_END === '1';
   let reached = null;
+  let endSeconds = null; // when the run's last episode was in
   let minAfter = null;
   let last = null;
   const rates = [];
@@ -52,7 +54,10 @@ try {
       minAfter = last.success100;
       if (!toEnd) break;
     }
-    if (last.finished) break;
+    if (last.finished) {
+      endSeconds = (Date.now() - t0) / 1000;
+      break;
+    }
   }
   const { scores, demos } = await page.evaluate(() => {
     const s = window.__playground;
@@ -88,7 +93,7 @@ try {
     query,
     reach: REACH,
     reached,
-    ...(toEnd ? { min_after: minAfter, learners } : {}),
+    ...(toEnd ? { min_after: minAfter, learners, end_seconds: endSeconds } : {}),
     final: last,
     mean_steps_per_sec: Math.round(mean('stepsPerSec')),
     mean_updates_per_sec: Number(mean('updatesPerSec').toFixed(1)),

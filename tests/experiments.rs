@@ -543,6 +543,38 @@ fn the_control_arm_runs_as_maddpg_with_r_e_twice_under_its_own_name() {
     assert!(std::fs::read_to_string(dir.join("summary.md"))
         .unwrap()
         .contains("What the emotion module did"));
+    // `maddpg-e map` reads a cell by its folder's name: the index, the table, the curves.
+    let cell = base.join("map-evade-sparse-fixed1");
+    std::fs::rename(&dir, &cell).unwrap();
+    let out = base.join("site");
+    let (c_arg, o_arg) = (cell.to_str().unwrap(), out.to_str().unwrap());
+    ok(cmd(&["map", c_arg, "--out", o_arg]).output().unwrap());
+    let index: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("index.json")).unwrap()).unwrap();
+    let c = &index["cells"][0];
+    assert_eq!(c["cell"], "evade-sparse-fixed1");
+    assert_eq!(
+        (&c["target"], &c["reward"]),
+        (&"evade".into(), &"sparse".into())
+    );
+    let p: Vec<f64> = c["p_e_over"]["maddpg-2re"]["avg_score"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|v| v.as_f64().unwrap())
+        .collect();
+    assert!(p[1] <= p[0] && p[0] <= p[2], "{p:?}");
+    assert_eq!(c["emotion"]["runs"], 1);
+    assert_eq!(
+        std::fs::read(out.join("evade-sparse-fixed1.json")).unwrap(),
+        std::fs::read(cell.join("reference.json")).unwrap()
+    );
+    let md = std::fs::read_to_string(out.join("map.md")).unwrap();
+    assert!(md.contains("| evade-sparse-fixed1 | 1 |"), "{md}");
+    refused(
+        &["map", base.to_str().unwrap(), "--out", o_arg],
+        "is not a map cell",
+    );
 }
 
 #[test]

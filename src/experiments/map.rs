@@ -103,6 +103,81 @@ pub fn cell_json(folder: &str, field_csv: &str, pairs_csv: &str) -> Result<Value
     }))
 }
 
+/// What the emotion module did in a cell's MADDPG-E runs (from its `emotion-blocks.csv`): the
+/// runs, how many of them end with C a constant gain, the median episode from which it is, the
+/// median share of episodes with E = 1, and the range over runs of the last block's median C.
+pub fn emotion_json(runs: &crate::experiments::emotion_blocks::RunBlocks) -> Value {
+    use crate::experiments::emotion_blocks::constant_from;
+    let median = |mut v: Vec<f64>| -> Value {
+        v.retain(|x| x.is_finite());
+        if v.is_empty() {
+            return Value::Null;
+        }
+        v.sort_by(f64::total_cmp);
+        let n = v.len();
+        json!(if n % 2 == 1 {
+            v[n / 2]
+        } else {
+            (v[n / 2 - 1] + v[n / 2]) / 2.0
+        })
+    };
+    let from: Vec<f64> = runs
+        .iter()
+        .filter_map(|r| constant_from(&r.2))
+        .map(|n| n as f64)
+        .collect();
+    let share: Vec<f64> = runs
+        .iter()
+        .map(|r| {
+            let n: usize = r.2.iter().map(|b| b.episodes).sum();
+            r.2.iter()
+                .map(|b| b.e_fraction * b.episodes as f64)
+                .sum::<f64>()
+                / n.max(1) as f64
+        })
+        .collect();
+    let last: Vec<f64> = runs
+        .iter()
+        .filter_map(|r| r.2.last())
+        .map(|b| b.c_median)
+        .collect();
+    let lo = last.iter().copied().fold(f64::INFINITY, f64::min);
+    let hi = last.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    json!({
+        "runs": runs.len(),
+        "constant_runs": from.len(),
+        "constant_from_median": median(from),
+        "e_share_median": median(share),
+        "c_last_median_range": if last.is_empty() { Value::Null } else { json!([lo, hi]) },
+    })
+}
+
+/// The module's table for docs/RESULTS.md: per cell, what [`emotion_json`] gives.
+pub fn emotion_md(index: &Value) -> String {
+    let mut out = String::from(
+        "| cell | MADDPG-E runs | C a constant gain at the end | from episode (median) | episodes with E = 1 (median) | last block's median C, range over runs |\n|---|---|---|---|---|---|\n",
+    );
+    let num = |v: &Value, d: usize| v.as_f64().map_or("-".to_string(), |x| format!("{x:.d$}"));
+    for c in index["cells"].as_array().into_iter().flatten() {
+        let e = &c["emotion"];
+        if e.is_null() {
+            continue;
+        }
+        let range = &e["c_last_median_range"];
+        out += &format!(
+            "| {} | {} | {} | {} | {} | {}-{} |\n",
+            c["cell"].as_str().unwrap_or("?"),
+            e["runs"],
+            e["constant_runs"],
+            num(&e["constant_from_median"], 0),
+            num(&e["e_share_median"], 3),
+            num(&range[0], 3),
+            num(&range[1], 3),
+        );
+    }
+    out
+}
+
 /// Whether an interval `[p, lo, hi]` excludes 0.5: `1` above, `-1` below, `0` not.
 pub fn verdict(p: &Value) -> i32 {
     let (lo, hi) = (p[1].as_f64().unwrap_or(0.5), p[2].as_f64().unwrap_or(0.5));

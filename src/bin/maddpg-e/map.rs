@@ -8,7 +8,7 @@ use std::path::PathBuf;
 
 use clap::Args;
 
-use maddpg_e::experiments::map;
+use maddpg_e::experiments::{emotion_blocks, map};
 use maddpg_e::Error;
 
 use crate::run;
@@ -49,11 +49,17 @@ pub fn run(args: MapArgs) -> Result<i32, Error> {
             eprintln!("map: {} is not gathered yet; skipped", dir.display());
             continue;
         }
-        let cell = map::cell_json(
+        let mut cell = map::cell_json(
             &name,
             &read(dir.join("field.csv"))?,
             &read(dir.join("pairs.csv"))?,
         )?;
+        let blocks = dir.join("emotion-blocks.csv");
+        if blocks.exists() {
+            let runs = emotion_blocks::parse_blocks_csv(&read(blocks.clone())?)
+                .map_err(|e| Error::Input(format!("{}: {e}", blocks.display())))?;
+            cell["emotion"] = map::emotion_json(&runs);
+        }
         curves.push((
             cell["cell"].as_str().unwrap_or("").to_string(),
             dir.join("reference.json"),
@@ -72,7 +78,11 @@ pub fn run(args: MapArgs) -> Result<i32, Error> {
     let index = map::index_json(cells);
     let text = serde_json::to_string_pretty(&index).expect("JSON") + "\n";
     run::write_atomic(&args.out, "index.json", text.as_bytes())?;
-    let md = map::map_md(&index, "avg_score") + "\n" + &map::map_md(&index, "greedy_success");
+    let md = map::map_md(&index, "avg_score")
+        + "\n"
+        + &map::map_md(&index, "greedy_success")
+        + "\n"
+        + &map::emotion_md(&index);
     run::write_atomic(&args.out, "map.md", md.as_bytes())?;
     eprintln!(
         "map: {} cells in {}/index.json",

@@ -238,9 +238,9 @@ map: tools-rust
 
 # The map's cells at the paper's scale (issue 30): the `paper` preset, report seeds 11-15, the three
 # algorithms, one resumable `compare` per cell in results/map-CELL-paper. MAP_PAPER names the
-# cells: the two where the browser-scale map differs most (docs/RESULTS.md), else the sparse
-# evading cell.
-MAP_PAPER ?= evade-sparse-random
+# cells: the two where the browser-scale map differs most (docs/RESULTS.md: P(E > MADDPG) 0.09
+# and 0.80 on the average score).
+MAP_PAPER ?= evade-dense-random random-sparse-random
 MAP_PAPER_SEEDS ?= 11-15
 map-paper: tools-rust
 	cargo build --release --quiet --bin maddpg-e

@@ -9,6 +9,7 @@
 use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -72,6 +73,35 @@ fn range(vals: impl Iterator<Item = f64>) -> (f64, f64) {
     (lo - pad, hi + pad)
 }
 
+/// A chart over episodes 0..`xmax` (x) and `y` on `area`, in the figures' one style, with its
+/// mesh drawn.
+fn episode_chart<'a, DB: DrawingBackend>(
+    area: &'a DrawingArea<DB, Shift>,
+    title: &str,
+    ylabel: &str,
+    xmax: f64,
+    y: (f64, f64),
+) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>>
+where
+    DB::ErrorType: 'static,
+{
+    let mut chart = ChartBuilder::on(area)
+        .caption(title, ("sans-serif", 20))
+        .margin(10)
+        .x_label_area_size(40)
+        .y_label_area_size(60)
+        .build_cartesian_2d(0.0..xmax, y.0..y.1)
+        .map_err(plot_err)?;
+    chart
+        .configure_mesh()
+        .x_desc("episode")
+        .x_label_formatter(&|x| format!("{x:.0}"))
+        .y_desc(ylabel)
+        .draw()
+        .map_err(plot_err)?;
+    Ok(chart)
+}
+
 /// Mean lines with a one-std band, one per algorithm.
 fn lines<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -91,20 +121,7 @@ where
             .iter()
             .flat_map(|s| s.2.iter().flat_map(|p| [p.1 - p.2, p.1 + p.2])),
     );
-    let mut chart = ChartBuilder::on(root)
-        .caption(title, ("sans-serif", 20))
-        .margin(10)
-        .x_label_area_size(40)
-        .y_label_area_size(60)
-        .build_cartesian_2d(0.0..xmax, lo..hi)
-        .map_err(plot_err)?;
-    chart
-        .configure_mesh()
-        .x_desc("episode")
-        .x_label_formatter(&|x| format!("{x:.0}"))
-        .y_desc(ylabel)
-        .draw()
-        .map_err(plot_err)?;
+    let mut chart = episode_chart(root, title, ylabel, xmax, (lo, hi))?;
     for (name, c, pts) in series {
         let poly: Vec<(f64, f64)> = pts
             .iter()
@@ -281,7 +298,7 @@ pub fn write_all(
 /// band from the 5th to the 95th percentile) above, the fraction of episodes with E = 1 below.
 pub fn emotion_blocks(
     dir: &Path,
-    runs: &[(String, u64, Vec<crate::experiments::emotion_blocks::Block>)],
+    runs: &crate::experiments::emotion_blocks::RunBlocks,
     title: &str,
 ) -> Result<PathBuf> {
     font()?;
@@ -297,22 +314,8 @@ pub fn emotion_blocks(
         let all = || runs.iter().flat_map(|r| r.2.iter());
         let (lo, hi) = range(all().flat_map(|b| [b.c_p05, b.c_p95]));
         let palette = |k: usize| Palette99::pick(k).to_rgba();
-        let mut chart = ChartBuilder::on(&rows[0])
-            .caption(
-                format!("{title}: C per 1,000 episodes (median, 5-95 %)"),
-                ("sans-serif", 18),
-            )
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.0..xmax, lo..hi)
-            .map_err(plot_err)?;
-        chart
-            .configure_mesh()
-            .x_desc("episode")
-            .y_desc("C")
-            .draw()
-            .map_err(plot_err)?;
+        let title = format!("{title}: C per 1,000 episodes (median, 5-95 %)");
+        let mut chart = episode_chart(&rows[0], &title, "C", xmax, (lo, hi))?;
         for (k, (_, seed, bs)) in runs.iter().enumerate() {
             let mid = |b: &crate::experiments::emotion_blocks::Block| {
                 b.first_episode as f64 + b.episodes as f64 / 2.0
@@ -346,19 +349,8 @@ pub fn emotion_blocks(
             .border_style(BLACK)
             .draw()
             .map_err(plot_err)?;
-        let mut chart = ChartBuilder::on(&rows[1])
-            .caption("fraction of episodes with E = 1", ("sans-serif", 18))
-            .margin(10)
-            .x_label_area_size(35)
-            .y_label_area_size(60)
-            .build_cartesian_2d(0.0..xmax, 0.0..1.0)
-            .map_err(plot_err)?;
-        chart
-            .configure_mesh()
-            .x_desc("episode")
-            .y_desc("E = 1")
-            .draw()
-            .map_err(plot_err)?;
+        let caption = "fraction of episodes with E = 1";
+        let mut chart = episode_chart(&rows[1], caption, "E = 1", xmax, (0.0, 1.0))?;
         for (k, (_, _, bs)) in runs.iter().enumerate() {
             chart
                 .draw_series(LineSeries::new(

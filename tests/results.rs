@@ -109,9 +109,15 @@ fn every_comparison_in_results_regathers_to_the_same_files() {
                 }
                 base["train"]["algorithm"] = cfg["train"]["algorithm"].clone();
                 base["train"]["seed"] = cfg["train"]["seed"].clone();
+                // As configs, not as JSON: a run written before a field existed (the map's
+                // evade-dense cells reuse results/page-E's runs, from before reward.env_gain)
+                // reads with the field's default, which is what it ran with.
+                let as_config = |v: &serde_json::Value| {
+                    maddpg_e::config::Config::from_json(&v.to_string()).unwrap()
+                };
                 assert_eq!(
-                    cfg,
-                    base,
+                    as_config(&cfg),
+                    as_config(&base),
                     "{}: the run's config is the comparison's",
                     run.display()
                 );

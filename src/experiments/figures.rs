@@ -102,6 +102,38 @@ where
     Ok(chart)
 }
 
+/// One named series: a filled band from `lo` to `hi` (opacity `alpha`) under a line at `mid`,
+/// points `(x, mid, lo, hi)`, and its legend entry; non-finite values are left out.
+fn band_series<DB: DrawingBackend, C: Color + Copy + 'static>(
+    chart: &mut ChartContext<'_, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    name: String,
+    c: C,
+    alpha: f64,
+    pts: &[(f64, f64, f64, f64)],
+) -> Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let poly: Vec<(f64, f64)> = pts
+        .iter()
+        .map(|p| (p.0, p.3))
+        .chain(pts.iter().rev().map(|p| (p.0, p.2)))
+        .filter(|p| p.1.is_finite())
+        .collect();
+    chart
+        .draw_series(std::iter::once(Polygon::new(poly, c.mix(alpha).filled())))
+        .map_err(plot_err)?;
+    chart
+        .draw_series(LineSeries::new(
+            pts.iter().filter(|p| p.1.is_finite()).map(|p| (p.0, p.1)),
+            c.stroke_width(2),
+        ))
+        .map_err(plot_err)?
+        .label(name)
+        .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+    Ok(())
+}
+
 /// Mean lines with a one-std band, one per algorithm.
 fn lines<DB: DrawingBackend>(
     root: &DrawingArea<DB, Shift>,
@@ -123,24 +155,11 @@ where
     );
     let mut chart = episode_chart(root, title, ylabel, xmax, (lo, hi))?;
     for (name, c, pts) in series {
-        let poly: Vec<(f64, f64)> = pts
+        let pts: Vec<_> = pts
             .iter()
-            .map(|p| (p.0, p.1 + p.2))
-            .chain(pts.iter().rev().map(|p| (p.0, p.1 - p.2)))
-            .filter(|p| p.1.is_finite())
+            .map(|p| (p.0, p.1, p.1 - p.2, p.1 + p.2))
             .collect();
-        chart
-            .draw_series(std::iter::once(Polygon::new(poly, c.mix(0.2).filled())))
-            .map_err(plot_err)?;
-        let c = *c;
-        chart
-            .draw_series(LineSeries::new(
-                pts.iter().filter(|p| p.1.is_finite()).map(|p| (p.0, p.1)),
-                c.stroke_width(2),
-            ))
-            .map_err(plot_err)?
-            .label(name.as_str())
-            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2)));
+        band_series(&mut chart, name.clone(), *c, 0.2, &pts)?;
     }
     chart
         .configure_series_labels()
@@ -314,34 +333,18 @@ pub fn emotion_blocks(
         let all = || runs.iter().flat_map(|r| r.2.iter());
         let (lo, hi) = range(all().flat_map(|b| [b.c_p05, b.c_p95]));
         let palette = |k: usize| Palette99::pick(k).to_rgba();
+        // A block's point: its middle episode.
+        let mid = |b: &crate::experiments::emotion_blocks::Block| {
+            b.first_episode as f64 + b.episodes as f64 / 2.0
+        };
         let title = format!("{title}: C per 1,000 episodes (median, 5-95 %)");
         let mut chart = episode_chart(&rows[0], &title, "C", xmax, (lo, hi))?;
         for (k, (_, seed, bs)) in runs.iter().enumerate() {
-            let mid = |b: &crate::experiments::emotion_blocks::Block| {
-                b.first_episode as f64 + b.episodes as f64 / 2.0
-            };
-            let poly: Vec<(f64, f64)> = bs
+            let pts: Vec<_> = bs
                 .iter()
-                .map(|b| (mid(b), b.c_p95))
-                .chain(bs.iter().rev().map(|b| (mid(b), b.c_p05)))
-                .filter(|p| p.1.is_finite())
+                .map(|b| (mid(b), b.c_median, b.c_p05, b.c_p95))
                 .collect();
-            let c = palette(k);
-            chart
-                .draw_series(std::iter::once(Polygon::new(poly, c.mix(0.12).filled())))
-                .map_err(plot_err)?;
-            chart
-                .draw_series(LineSeries::new(
-                    bs.iter()
-                        .filter(|b| b.c_median.is_finite())
-                        .map(|b| (mid(b), b.c_median)),
-                    c.stroke_width(2),
-                ))
-                .map_err(plot_err)?
-                .label(format!("seed {seed}"))
-                .legend(move |(x, y)| {
-                    PathElement::new(vec![(x, y), (x + 20, y)], c.stroke_width(2))
-                });
+            band_series(&mut chart, format!("seed {seed}"), palette(k), 0.12, &pts)?;
         }
         chart
             .configure_series_labels()
@@ -354,12 +357,7 @@ pub fn emotion_blocks(
         for (k, (_, _, bs)) in runs.iter().enumerate() {
             chart
                 .draw_series(LineSeries::new(
-                    bs.iter().map(|b| {
-                        (
-                            b.first_episode as f64 + b.episodes as f64 / 2.0,
-                            b.e_fraction,
-                        )
-                    }),
+                    bs.iter().map(|b| (mid(b), b.e_fraction)),
                     palette(k).stroke_width(2),
                 ))
                 .map_err(plot_err)?;

@@ -121,6 +121,24 @@ fn every_comparison_in_results_regathers_to_the_same_files() {
                     "{}: the run's config is the comparison's",
                     run.display()
                 );
+                // The run reruns as it ran: `train --config RUN/config.json` reads the file
+                // over its comparison's preset, so a field the file lacks (it predates the
+                // field) must have the same value there as in the defaults the file was read
+                // with above. (Before issue 29's interface fields were written into the
+                // results/before29-* configs, such a rerun got the new preset's interface.)
+                if let Some(preset) = req["preset"].as_str() {
+                    let text = cfg.to_string();
+                    let over_preset = maddpg_e::config::Config::preset(preset)
+                        .unwrap()
+                        .merge_json(&text)
+                        .unwrap();
+                    assert_eq!(
+                        over_preset,
+                        as_config(&cfg),
+                        "{}: read over the {preset} preset, the run's config changes",
+                        run.display()
+                    );
+                }
                 assert!(run.join("summary.json").exists() && run.join("curve.csv").exists());
             }
         }

@@ -1,27 +1,17 @@
 // The page at first sight, in a real Chromium: reference curves before any training, compare
 // that starts with one click, links that never break the page, a phone width without
 // horizontal scroll, and the emotion sandbox against eqs. 10-14 worked out here.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { serve, browser, WWW, until, openPage } from './harness.mjs';
+import { WWW, until } from './harness.mjs';
+import { session } from './session.mjs';
 
-let server;
-let chrome;
+const s = session();
 const SHOTS = process.env.SCREENSHOTS; // a folder: write the README's screenshots there
 
-const open = (query = '', viewport = { width: 1400, height: 1000 }) => openPage(chrome, `${server.url}${query}`, { viewport });
-
-before(async () => {
-  server = await serve();
-  chrome = await browser();
-});
-
-after(async () => {
-  await chrome?.close();
-  server?.stop();
-});
+const open = (query = '', viewport = { width: 1400, height: 1000 }) => s.open(query, { viewport });
 
 test('the reference curves are drawn before any training, with a sentence under each chart', async () => {
   const { page, problems, close } = await open();

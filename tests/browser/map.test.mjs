@@ -2,30 +2,19 @@
 // on a cell sets the target, reward and start controls to its task, restarts the run on it and
 // loads the cell's own curves into the charts; the two new controls come and go through the
 // address like the others, and a bad value is named and dropped.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
 import path from 'node:path';
-import { serve, browser, until, openPage, WWW } from './harness.mjs';
+import { until, WWW } from './harness.mjs';
+import { session } from './session.mjs';
 
-let server;
-let chrome;
+const { open } = session();
 const INDEX = path.join(WWW, 'public/map/index.json');
 
-const open = (query) => openPage(chrome, `${server.url}${query}`);
 const task = (page) => page.evaluate(() => {
   const c = window.__playground.config;
   return { target: c.task.target, start: c.task.start, distance: c.reward.distance_coef };
-});
-
-before(async () => {
-  server = await serve();
-  chrome = await browser();
-});
-
-after(async () => {
-  await chrome?.close();
-  server?.stop();
 });
 
 test('the map draws the shipped cells, and a click trains that cell with its curves', async (t) => {

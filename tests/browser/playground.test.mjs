@@ -1,9 +1,9 @@
 // The page in a real Chromium: it loads cleanly, trains, draws, pauses, survives a corrupt
 // model file and exports the SPEC's CSV columns.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { serve, browser } from './harness.mjs';
+import { session } from './session.mjs';
 
 // SPEC section 5, written out here independently of the Rust constant it checks.
 // SPEC 5's columns, then the learning diagnostics (closest approach, blocked steps, Q, reward
@@ -11,8 +11,6 @@ import { serve, browser } from './harness.mjs';
 const SPEC_COLUMNS = 'episode,algorithm,experiment,seed,return_total,return_ext,score,search_time,steps,collisions,K_joy,K_sad,K_fear,r_sad,H_change,H,E,C_raw,C,intrinsic_mean,critic_loss,actor_loss,icm_loss,noise_sigma'
   + ',closest,blocked,q_mean,reward_abs,critic_grad,actor_grad';
 
-let server;
-let chrome;
 let page;
 const problems = [];
 
@@ -26,21 +24,15 @@ async function until(what, fn, ms = 60000) {
   throw new Error(`timed out waiting for ${what}`);
 }
 
-before(async () => {
-  server = await serve();
-  chrome = await browser();
-  const ctx = await chrome.newContext({ acceptDownloads: true, viewport: { width: 1280, height: 900 } });
+// One page for every test of the file, opened once the session's server and browser are up.
+session(async (s) => {
+  const ctx = await s.chrome.newContext({ acceptDownloads: true, viewport: { width: 1280, height: 900 } });
   page = await ctx.newPage();
   page.on('console', (m) => m.type() === 'error' && problems.push(`console: ${m.text()}`));
   page.on('pageerror', (e) => problems.push(`pageerror: ${e.message}`));
   // A fixed1 MADDPG-E run from scratch (the URL names the algorithm, so no pretrained model).
-  await page.goto(`${server.url}?algo=maddpg-e&exp=fixed1&preset=browser&seed=1&speed=fast`);
+  await page.goto(`${s.server.url}?algo=maddpg-e&exp=fixed1&preset=browser&seed=1&speed=fast`);
   await until('the worker', () => page.evaluate(() => !!window.__playground.schema));
-});
-
-after(async () => {
-  await chrome?.close();
-  server?.stop();
 });
 
 test('the page loads with no console error', async () => {

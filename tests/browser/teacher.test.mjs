@@ -1,29 +1,18 @@
 // The scripted teacher is one labelled opt-in, in a real Chromium: off on arrival (the run
 // trains on the rewards alone), on by a click and by a link, and wherever it is on the
 // introduction, the charts' shading and the exported CSV say so.
-import { test, before, after } from 'node:test';
+import { test } from 'node:test';
 import assert from 'node:assert/strict';
 import fs from 'node:fs';
-import { serve, browser, until, openPage } from './harness.mjs';
+import { until } from './harness.mjs';
+import { session } from './session.mjs';
 
-let server;
-let chrome;
-
-const open = (query) => openPage(chrome, `${server.url}${query}`, { downloads: true });
+const s = session();
+const open = (query) => s.open(query, { downloads: true });
 
 const taught = (page) => page.evaluate(() => {
   const t = window.__playground.config.train;
   return { demos: t.demo_episodes, dagger: t.dagger, bc: t.demo_bc, policy: t.demo_policy };
-});
-
-before(async () => {
-  server = await serve();
-  chrome = await browser();
-});
-
-after(async () => {
-  await chrome?.close();
-  server?.stop();
 });
 
 test('the teacher is off on arrival and on by a click, and the introduction says so', async () => {

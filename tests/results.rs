@@ -115,8 +115,9 @@ fn every_comparison_in_results_regathers_to_the_same_files() {
                 let as_config = |v: &serde_json::Value| {
                     maddpg_e::config::Config::from_json(&v.to_string()).unwrap()
                 };
+                let used = as_config(&cfg);
                 assert_eq!(
-                    as_config(&cfg),
+                    used,
                     as_config(&base),
                     "{}: the run's config is the comparison's",
                     run.display()
@@ -127,14 +128,13 @@ fn every_comparison_in_results_regathers_to_the_same_files() {
                 // with above. (Before issue 29's interface fields were written into the
                 // results/before29-* configs, such a rerun got the new preset's interface.)
                 if let Some(preset) = req["preset"].as_str() {
-                    let text = cfg.to_string();
                     let over_preset = maddpg_e::config::Config::preset(preset)
                         .unwrap()
-                        .merge_json(&text)
+                        .merge_json(&cfg.to_string())
                         .unwrap();
                     assert_eq!(
                         over_preset,
-                        as_config(&cfg),
+                        used,
                         "{}: read over the {preset} preset, the run's config changes",
                         run.display()
                     );

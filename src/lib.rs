@@ -19,7 +19,7 @@ pub mod web;
 // code inside the crate imports by layer (`crate::env::obs`), so its paths show the layers.
 pub use env::{emotion, evaluate, frame, obs, rollout, scenario, scripted, target, world};
 pub use learn::{
-    adam, checkpoint, fastmlp, icm, maddpg, metrics, nets, prey, replay, snapshot, trainer,
+    adam, checkpoint, fastmlp, icm, maddpg, matmul, metrics, nets, prey, replay, snapshot, trainer,
 };
 pub use web::schema;
 #[cfg(target_arch = "wasm32")]

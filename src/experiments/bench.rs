@@ -13,6 +13,7 @@
 //! | `icm_update_ms` | one update of the three curiosity modules at batch 1024 (fast engine), milliseconds |
 //! | `icm_update_candle_ms` | the same on candle, milliseconds |
 //! | `update_gflops` | GFLOP/s the update round reaches at batch 1024 (its matmul FLOPs, [`roofline`](crate::experiments::roofline), times its rate) |
+//! | `matmul_gflops` | `{"forward": .., "weight_gradient": .., "input_gradient": ..}`: GFLOP/s of the build's matrix product alone on a hidden layer's three products at batch 1024 ([`roofline::matmul_gflops`](crate::experiments::roofline::matmul_gflops)) |
 //! | `peak_gflops` | the core's f32 multiply-add peak, measured in the same run by a microbenchmark ([`roofline::fma_peak_gflops`](crate::experiments::roofline::fma_peak_gflops)) |
 //!
 //! The clock is passed in (wasm32 has no `std::time::Instant`); `scale` multiplies every
@@ -40,7 +41,7 @@ use crate::learn::trainer::Trainer;
 use crate::rng::Rng;
 
 /// The keys every benchmark file holds.
-pub const KEYS: [&str; 10] = [
+pub const KEYS: [&str; 11] = [
     "env_steps_per_s",
     "update_rounds_per_s",
     "act_us",
@@ -50,6 +51,7 @@ pub const KEYS: [&str; 10] = [
     "icm_update_ms",
     "icm_update_candle_ms",
     "update_gflops",
+    "matmul_gflops",
     "peak_gflops",
 ];
 
@@ -215,6 +217,11 @@ pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
     let update_gflops = round_flops * rounds["1024"].as_f64().unwrap_or(0.0) / 1e9;
     let peak_gflops =
         crate::experiments::roofline::fma_peak_gflops(clock, (1.0 * scale).max(0.02), 5);
+    let matmul_gflops: serde_json::Map<String, Value> =
+        crate::experiments::roofline::matmul_gflops(clock, 1024, (0.3 * scale).max(0.001))
+            .into_iter()
+            .map(|(k, v)| (k.to_string(), json!(v)))
+            .collect();
 
     // The curiosity bonus of one step, computed at every environment step of MADDPG-ICM.
     let mut icm = Icm::new(&cfg.train.icm, team, true, &mut rng)?;
@@ -267,6 +274,7 @@ pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
         "icm_update_ms": icm_update_ms,
         "icm_update_candle_ms": icm_update_candle_ms,
         "update_gflops": update_gflops,
+        "matmul_gflops": matmul_gflops,
         "peak_gflops": peak_gflops,
         "roofline": {
             "update_gflop_per_round": round_flops / 1e9,

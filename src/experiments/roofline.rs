@@ -107,8 +107,31 @@ mod x86 {
     }
 }
 
-/// Which kernel [`fma_peak_gflops`] ran: `avx512`, `avx2-fma` or `portable`.
+/// The same in WebAssembly SIMD: `ACC` accumulators of 4 lanes, a multiply and an add each
+/// (SIMD128 has no fused multiply-add), so the peak of what our wasm kernel can do.
+#[cfg(target_arch = "wasm32")]
+fn simd128(iters: usize) -> f32 {
+    use core::arch::wasm32::*;
+    let (m, a) = (f32x4_splat(0.999_999), f32x4_splat(1e-7));
+    let mut acc = [f32x4_splat(1.0); 2 * ACC];
+    for _ in 0..iters / 2 {
+        for v in acc.iter_mut() {
+            *v = f32x4_add(f32x4_mul(*v, m), a);
+        }
+        std::hint::black_box(&mut acc);
+    }
+    let s = acc.iter().fold(f32x4_splat(0.0), |s, v| f32x4_add(s, *v));
+    f32x4_extract_lane::<0>(s)
+        + f32x4_extract_lane::<1>(s)
+        + f32x4_extract_lane::<2>(s)
+        + f32x4_extract_lane::<3>(s)
+}
+
+/// Which kernel [`fma_peak_gflops`] ran: `avx512`, `avx2-fma`, `simd128` or `portable`.
 pub fn peak_kernel() -> &'static str {
+    if cfg!(target_arch = "wasm32") {
+        return "simd128";
+    }
     #[cfg(target_arch = "x86_64")]
     {
         if std::arch::is_x86_feature_detected!("avx512f") {
@@ -131,6 +154,8 @@ fn kernel(iters: usize) -> (f64, f32) {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: as above.
         "avx2-fma" => ((iters * ACC * 8 * 2) as f64, unsafe { x86::avx2(iters) }),
+        #[cfg(target_arch = "wasm32")]
+        "simd128" => ((iters * ACC * 4 * 2) as f64, simd128(iters)),
         _ => ((iters * ACC * 16 * 2) as f64, portable(iters)),
     }
 }
@@ -160,4 +185,66 @@ pub fn fma_peak_gflops(clock: &dyn Fn() -> f64, seconds: f64, repeats: usize) ->
         best = best.max(flops / dt.max(1e-12) / 1e9);
     }
     best
+}
+
+/// GFLOP/s of the build's matrix product alone ([`crate::learn::matmul::product`]) on the
+/// three products of a hidden layer at batch `rows` (64 -> 64): the forward `Z = X W`, the
+/// weight gradient `X^T dZ` and the input gradient `dZ W^T`, each for about `seconds`.
+pub fn matmul_gflops(
+    clock: &dyn Fn() -> f64,
+    rows: usize,
+    seconds: f64,
+) -> [(&'static str, f64); 3] {
+    use crate::learn::matmul::{product, Operand};
+    let w = 64;
+    let mut rng = crate::rng::Rng::new(3);
+    let mut x = vec![0f32; rows * w];
+    let mut m = vec![0f32; w * w];
+    let mut dz = vec![0f32; rows * w];
+    rng.fill_uniform(&mut x, 1.0);
+    rng.fill_uniform(&mut m, 1.0);
+    rng.fill_uniform(&mut dz, 1.0);
+    let mut out = vec![0f32; rows * w];
+    let mut pack = Vec::new();
+    let flops = 2.0 * (rows * w * w) as f64;
+    let mut time = |f: &mut dyn FnMut(&mut [f32], &mut Vec<f32>)| {
+        let (mut n, t0) = (0usize, clock());
+        while n < 3 || clock() - t0 < seconds {
+            f(&mut out, &mut pack);
+            n += 1;
+        }
+        flops * n as f64 / (clock() - t0).max(1e-12) / 1e9
+    };
+    let z = time(&mut |o, p| {
+        product(
+            (rows, w, w),
+            o,
+            Operand::rows(&x, w),
+            Operand::rows(&m, w),
+            p,
+        )
+    });
+    let dw = time(&mut |o, p| {
+        product(
+            (w, w, rows),
+            o,
+            Operand::rows(&x, w).t(),
+            Operand::rows(&dz, w),
+            p,
+        )
+    });
+    let da = time(&mut |o, p| {
+        product(
+            (rows, w, w),
+            o,
+            Operand::rows(&dz, w),
+            Operand::rows(&m, w).t(),
+            p,
+        )
+    });
+    [
+        ("forward", z),
+        ("weight_gradient", dw),
+        ("input_gradient", da),
+    ]
 }

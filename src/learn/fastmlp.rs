@@ -4,8 +4,8 @@
 //!
 //! candle spends most of a small network's time outside the matmuls: one allocation and one
 //! pass per operation (bias add, ReLU, its backward, broadcasts, copies). Here each layer is one
-//! matmul by the `gemm` crate (the kernels candle itself calls, with their runtime choice of
-//! AVX2/FMA natively and SIMD128 in wasm) plus one fused pass for bias and ReLU; the backward
+//! matrix product ([`crate::learn::matmul`]: the `gemm` crate's AVX2/FMA kernels natively, our
+//! own SIMD128 kernel in wasm) plus one fused pass for bias and ReLU; the backward
 //! pass is two matmuls and one fused pass per layer. Inputs can be strided views (chaser i's
 //! columns of a batch row), so nothing is copied to call it. `tests/learners.rs` checks forward
 //! values, gradients and a whole update round against the candle path.
@@ -25,6 +25,7 @@ use candle_core::{Device, Tensor};
 use candle_nn::VarMap;
 
 use crate::error::{Error, Result};
+use crate::learn::matmul::{self, Operand};
 
 /// Every layer's weights and biases of `n` chasers' MLPs, as plain f32 (candle's layout:
 /// weight `[n, in, out]` row-major, bias `[n, 1, out]`).
@@ -79,12 +80,14 @@ impl Layers {
 #[derive(Debug, Default)]
 pub struct Scratch {
     free: Vec<Vec<f32>>,
+    /// The matrix kernel's own buffer ([`matmul::product`]).
+    pack: Vec<f32>,
 }
 
 impl Scratch {
     /// A buffer of `len` zeros.
     pub fn take(&mut self, len: usize) -> Vec<f32> {
-        let mut v = self.free.pop().unwrap_or_default();
+        let mut v = self.fitting(len);
         v.clear();
         v.resize(len, 0.0);
         v
@@ -93,13 +96,31 @@ impl Scratch {
     /// A buffer of `len` floats left as they were (stale values), for outputs that are written
     /// whole (a matmul that does not read its destination, a copy): no pass to zero it.
     pub fn take_any(&mut self, len: usize) -> Vec<f32> {
-        let mut v = self.free.pop().unwrap_or_default();
+        let mut v = self.fitting(len);
         if v.len() >= len {
             v.truncate(len);
         } else {
             v.resize(len, 0.0);
         }
         v
+    }
+
+    /// The free buffer of exactly `len` floats given back last, else the shortest one that is
+    /// longer, else a new one. Once warm every request finds its size, so nothing is zeroed or
+    /// allocated again: growing a shorter buffer zeroes its new part, which was 8 % of a
+    /// batch-1024 round natively when buffers of every size came off one stack.
+    fn fitting(&mut self, len: usize) -> Vec<f32> {
+        let exact = self.free.iter().rposition(|v| v.len() == len);
+        let longer = || {
+            (self.free.iter().enumerate())
+                .filter(|(_, v)| v.len() > len)
+                .min_by_key(|(_, v)| v.len())
+                .map(|(i, _)| i)
+        };
+        match exact.or_else(longer) {
+            Some(i) => self.free.swap_remove(i),
+            None => Vec::new(),
+        }
     }
 
     /// Takes a buffer back.
@@ -152,57 +173,6 @@ impl Trace {
 pub struct Grads {
     pub w: Vec<Vec<f32>>,
     pub b: Vec<Vec<f32>>,
-}
-
-/// `dst (m x n, row-major) = [dst +] A B`, A(i, j) = `a[i * ars + j * acs]`, B(i, j) =
-/// `b[i * brs + j * bcs]`: one call of the `gemm` kernels, single-threaded.
-#[allow(clippy::too_many_arguments)]
-fn matmul(
-    (m, n, k): (usize, usize, usize),
-    dst: &mut [f32],
-    accumulate: bool,
-    (a, ars, acs): (&[f32], usize, usize),
-    (b, brs, bcs): (&[f32], usize, usize),
-) {
-    assert!(dst.len() >= m * n, "matmul: destination too small");
-    if m == 0 || n == 0 {
-        return;
-    }
-    if k > 0 {
-        assert!(
-            a.len() > (m - 1) * ars + (k - 1) * acs,
-            "matmul: lhs too small"
-        );
-        assert!(
-            b.len() > (k - 1) * brs + (n - 1) * bcs,
-            "matmul: rhs too small"
-        );
-    }
-    // SAFETY: the asserts above keep every index gemm reads or writes inside the slices, and
-    // dst does not alias a or b (it is a unique borrow).
-    unsafe {
-        gemm::gemm(
-            m,
-            n,
-            k,
-            dst.as_mut_ptr(),
-            1,
-            n as isize,
-            accumulate,
-            a.as_ptr(),
-            acs as isize,
-            ars as isize,
-            b.as_ptr(),
-            bcs as isize,
-            brs as isize,
-            1.0,
-            1.0,
-            false,
-            false,
-            false,
-            gemm::Parallelism::None,
-        );
-    }
 }
 
 /// Outputs kept in registers by [`row_times`]: 32 floats, eight SIMD128 vectors (callgrind,
@@ -269,12 +239,12 @@ pub fn forward(l: &Layers, chaser: usize, x: View, rows: usize, s: &mut Scratch)
                 0 => (&x.data[x.offset..], x.stride),
                 _ => (&outs[k - 1][..], din),
             };
-            matmul(
+            matmul::product(
                 (rows, dout, din),
                 &mut z,
-                false,
-                (a, ars, 1),
-                (l.weight(k, chaser), dout, 1),
+                Operand::rows(a, ars),
+                Operand::rows(l.weight(k, chaser), dout),
+                &mut s.pack,
             );
         }
         let bias = l.bias(k, chaser);
@@ -327,12 +297,12 @@ pub fn backward(
         if want_params {
             // dW = A^T dZ: A^T(i, j) = A(j, i).
             let mut w = s.take_any(din * dout);
-            matmul(
+            matmul::product(
                 (din, dout, rows),
                 &mut w,
-                false,
-                (a, 1, ars),
-                (&dz, dout, 1),
+                Operand::rows(a, ars).t(),
+                Operand::rows(&dz, dout),
+                &mut s.pack,
             );
             let mut b = s.take(dout);
             for row in dz.chunks_exact(dout) {
@@ -348,12 +318,12 @@ pub fn backward(
         }
         // dA = dZ W^T, then through the previous layer's ReLU (its output is > 0 where open).
         let mut da = s.take_any(rows * din);
-        matmul(
+        matmul::product(
             (rows, din, dout),
             &mut da,
-            false,
-            (&dz, dout, 1),
-            (l.weight(k, t.chaser), 1, dout),
+            Operand::rows(&dz, dout),
+            Operand::rows(l.weight(k, t.chaser), dout).t(),
+            &mut s.pack,
         );
         if k == 0 {
             d_input = Some(da);

@@ -8,6 +8,7 @@ pub mod checkpoint;
 pub mod fastmlp;
 pub mod icm;
 pub mod maddpg;
+pub mod matmul;
 pub mod metrics;
 pub mod nets;
 pub mod prey;

@@ -1,0 +1,115 @@
+//! The matrix product of the hand-written passes: the ordered kernel (SIMD128 under
+//! `wasm-pack test --node`, the plain loop natively) gives the bits of its definition on every
+//! shape the update round uses and on every tail, and the build's product agrees with it to
+//! rounding (natively that is `gemm`'s fused kernel).
+
+#[cfg(target_arch = "wasm32")]
+use wasm_bindgen_test::wasm_bindgen_test as test;
+
+use maddpg_e::matmul::{ordered, plain, product, Operand};
+use maddpg_e::rng::Rng;
+
+fn random(len: usize, seed: u64) -> Vec<f32> {
+    let mut v = vec![0f32; len];
+    Rng::new(seed).fill_uniform(&mut v, 1.0);
+    v
+}
+
+/// What [`each_product`] hands each product: its name, (m, n, k), A and B.
+type Check<'a> = dyn FnMut(&str, (usize, usize, usize), Operand, Operand) + 'a;
+
+/// The three products of a layer's passes at (rows, din, dout), with A a strided view (a
+/// chaser's columns of a wider batch row, as the critic reads them):
+/// forward Z = X W, weight gradient X^T dZ, input gradient dZ W^T.
+fn each_product(rows: usize, din: usize, dout: usize, f: &mut Check) {
+    let stride = din + 3;
+    let x = random(rows * stride, 1);
+    let w = random(din * dout, 2);
+    let dz = random(rows * dout, 3);
+    f(
+        "forward",
+        (rows, dout, din),
+        Operand::rows(&x, stride),
+        Operand::rows(&w, dout),
+    );
+    f(
+        "weight gradient",
+        (din, dout, rows),
+        Operand::rows(&x, stride).t(),
+        Operand::rows(&dz, dout),
+    );
+    f(
+        "input gradient",
+        (rows, din, dout),
+        Operand::rows(&dz, dout),
+        Operand::rows(&w, dout).t(),
+    );
+}
+
+/// The update round's layers (critic 60-64-64-1, actor 18-64-64-2) and shapes with every tail
+/// of the 4-row, 8- and 4-column blocks and of the 64-long slices of the inner index.
+const SHAPES: [(usize, usize, usize); 10] = [
+    (256, 60, 64),
+    (256, 64, 64),
+    (256, 64, 1),
+    (256, 64, 2),
+    (256, 18, 64),
+    (7, 5, 3),
+    (13, 9, 11),
+    (3, 1, 6),
+    (1, 4, 13),
+    (200, 7, 5),
+];
+
+#[test]
+fn the_ordered_kernel_gives_the_bits_of_its_definition() {
+    for (rows, din, dout) in SHAPES {
+        each_product(rows, din, dout, &mut |what, (m, n, k), a, b| {
+            let mut want = vec![0f32; m * n];
+            plain((m, n, k), &mut want, a, b);
+            let mut got = vec![f32::NAN; m * n];
+            ordered((m, n, k), &mut got, a, b, &mut vec![1.0; 5]);
+            let same = got
+                .iter()
+                .zip(&want)
+                .all(|(g, w)| g.to_bits() == w.to_bits());
+            assert!(
+                same,
+                "{what} at rows {rows}, din {din}, dout {dout}: not the same bits"
+            );
+        });
+    }
+}
+
+#[test]
+fn the_builds_product_agrees_with_the_ordered_one_to_rounding() {
+    for (rows, din, dout) in SHAPES {
+        each_product(rows, din, dout, &mut |what, (m, n, k), a, b| {
+            let mut want = vec![0f32; m * n];
+            plain((m, n, k), &mut want, a, b);
+            let mut got = vec![f32::NAN; m * n];
+            product((m, n, k), &mut got, a, b, &mut Vec::new());
+            // Sums of k products of numbers in [-1, 1]: a relative error of k ulps is generous.
+            let tol = k as f32 * f32::EPSILON;
+            for (g, w) in got.iter().zip(&want) {
+                assert!(
+                    (g - w).abs() <= tol * (1.0 + w.abs()),
+                    "{what} at rows {rows}, din {din}, dout {dout}: {g} vs {w}"
+                );
+            }
+        });
+    }
+}
+
+#[test]
+fn an_empty_inner_index_gives_zeros() {
+    let mut dst = vec![f32::NAN; 6];
+    ordered(
+        (2, 3, 0),
+        &mut dst,
+        Operand::rows(&[], 0),
+        Operand::rows(&[], 3),
+        &mut Vec::new(),
+    );
+    assert_eq!(dst, vec![0.0; 6]);
+}

@@ -110,15 +110,19 @@ mod x86 {
 /// The same in WebAssembly SIMD: `ACC` accumulators of 4 lanes, a multiply and an add each
 /// (SIMD128 has no fused multiply-add), so the peak of what our wasm kernel can do.
 #[cfg(target_arch = "wasm32")]
+#[inline(never)]
 fn simd128(iters: usize) -> f32 {
     use core::arch::wasm32::*;
     let (m, a) = (f32x4_splat(0.999_999), f32x4_splat(1e-7));
-    let mut acc = [f32x4_splat(1.0); 2 * ACC];
-    for _ in 0..iters / 2 {
-        for v in acc.iter_mut() {
-            *v = f32x4_add(f32x4_mul(*v, m), a);
+    let mut acc = [f32x4_splat(1.0); 8];
+    // Sixteen steps of 8 independent chains, then through memory (`black_box`) once.
+    for _ in 0..iters * ACC / 128 {
+        for _ in 0..16 {
+            for v in acc.iter_mut() {
+                *v = f32x4_add(f32x4_mul(*v, m), a);
+            }
         }
-        std::hint::black_box(&mut acc);
+        acc = std::hint::black_box(acc);
     }
     let s = acc.iter().fold(f32x4_splat(0.0), |s, v| f32x4_add(s, *v));
     f32x4_extract_lane::<0>(s)

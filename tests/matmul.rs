@@ -1,8 +1,8 @@
 //! The matrix product of the hand-written passes: the ordered kernel (SIMD128 under
 //! `wasm-pack test --node`, the plain loop natively) gives the bits of its definition on every
-//! shape the update round uses and on every tail; natively the build's product (our AVX2 kernel
-//! or `gemm`) gives `gemm`'s bits; and each build's product agrees with the plain loop to
-//! rounding.
+//! shape the update round uses and on every tail, each build's product agrees with the plain
+//! loop to rounding (natively that is `gemm`'s fused kernel), and natively the inner index goes
+//! to `gemm` in fixed blocks.
 
 #[cfg(target_arch = "wasm32")]
 use wasm_bindgen_test::wasm_bindgen_test as test;
@@ -113,38 +113,6 @@ fn an_empty_inner_index_gives_zeros() {
         &mut Vec::new(),
     );
     assert_eq!(dst, vec![0.0; 6]);
-}
-
-/// Natively the build's product is `gemm`'s arithmetic: our AVX2 kernel, where it runs, gives
-/// the bits of a plain `gemm` call on every shape of the update round (batch 1024, where a
-/// weight gradient sums two blocks of 512, and 256) and on the tails of its 6 x 16 blocks.
-#[cfg(not(target_arch = "wasm32"))]
-#[test]
-fn the_native_product_gives_gemms_bits() {
-    use maddpg_e::matmul::gemm_product;
-    let more = [
-        (1024, 60, 64),
-        (1024, 64, 64),
-        (1024, 18, 64),
-        (1031, 64, 60),
-        (37, 30, 9),
-    ];
-    for &(rows, din, dout) in SHAPES.iter().chain(&more) {
-        each_product(rows, din, dout, &mut |what, (m, n, k), a, b| {
-            let mut want = vec![0f32; m * n];
-            gemm_product((m, n, k), &mut want, a, b);
-            let mut got = vec![f32::NAN; m * n];
-            product((m, n, k), &mut got, a, b, &mut Vec::new());
-            let same = got
-                .iter()
-                .zip(&want)
-                .all(|(g, w)| g.to_bits() == w.to_bits());
-            assert!(
-                same,
-                "{what} at rows {rows}, din {din}, dout {dout}: not gemm's bits"
-            );
-        });
-    }
 }
 
 /// Natively the inner index goes to `gemm` in blocks of `GEMM_KC` (512), each block's sum added

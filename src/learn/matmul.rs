@@ -57,9 +57,8 @@ impl<'a> Operand<'a> {
     }
 }
 
-/// `dst (m x n, row-major) = A (m x k) B (k x n)` by the build's kernel: natively `gemm`'s
-/// arithmetic (our AVX2 kernel where it gives the same bits and `gemm` otherwise), [`ordered`]
-/// in wasm. `pack` is a buffer the kernels may reuse.
+/// `dst (m x n, row-major) = A (m x k) B (k x n)` by the build's kernel: `gemm` natively,
+/// [`ordered`] in wasm. `pack` is a buffer the wasm kernel may reuse.
 pub fn product(
     (m, n, k): (usize, usize, usize),
     dst: &mut [f32],
@@ -72,36 +71,12 @@ pub fn product(
         ordered((m, n, k), dst, a, b, pack);
         return;
     }
-    #[cfg(target_arch = "x86_64")]
-    // `gemm` routes a single row or column to matrix-vector code, an inner index of 1-2 to
-    // outer products, and a dst of at most 256 entries to dot products, each summing in its own
-    // order: those stay with it. Narrow outputs (under 8 columns) gain nothing from vectors
-    // along a row.
-    if m >= 2 && n >= 8 && k >= 3 && m * n > 256 && avx2::available() {
-        let b = contiguous_rows(b, (k, n), pack);
-        let mut p0 = 0;
-        while p0 < k {
-            let kb = (k - p0).min(GEMM_KC);
-            let a_p = Operand {
-                data: &a.data[p0 * a.cs..],
-                ..a
-            };
-            let b_p = Operand {
-                data: &b.data[p0 * b.rs..],
-                ..b
-            };
-            // SAFETY: the core has AVX2 and FMA (checked above), `check` holds for the whole
-            // product and so for block p0, and B's rows are contiguous.
-            unsafe { avx2::product((m, n, kb), dst, a_p, b_p, p0 > 0) };
-            p0 += kb;
-        }
-        return;
-    }
     gemm_product((m, n, k), dst, a, b);
 }
 
 /// B itself if its rows are contiguous, else a copy in `pack` that is (B = W^T in a backward
 /// pass: a 64 x 64 copy against a 1024 x 64 x 64 product).
+#[cfg(target_arch = "wasm32")]
 fn contiguous_rows<'a>(
     b: Operand<'a>,
     (k, n): (usize, usize),
@@ -129,9 +104,8 @@ fn check((m, n, k): (usize, usize, usize), dst: &[f32], a: &Operand, b: &Operand
 /// and the default nets the bits they always had.
 pub const GEMM_KC: usize = 512;
 
-/// Single-threaded calls of the `gemm` kernels, one per block of [`GEMM_KC`] of the inner index
-/// (public for the tests that hold our kernels to its bits).
-pub fn gemm_product((m, n, k): (usize, usize, usize), dst: &mut [f32], a: Operand, b: Operand) {
+/// Single-threaded calls of the `gemm` kernels, one per block of [`GEMM_KC`] of the inner index.
+fn gemm_product((m, n, k): (usize, usize, usize), dst: &mut [f32], a: Operand, b: Operand) {
     if m == 0 || n == 0 {
         return;
     }
@@ -248,7 +222,5 @@ pub fn plain((m, n, k): (usize, usize, usize), dst: &mut [f32], a: Operand, b: O
     }
 }
 
-#[cfg(target_arch = "x86_64")]
-mod avx2;
 #[cfg(target_arch = "wasm32")]
 mod simd128;

@@ -8,6 +8,17 @@ use core::arch::wasm32::*;
 /// one broadcast hold 11 of the 16 vector registers V8 has on x86-64.
 const MR: usize = 4;
 
+/// What every part of one product shares: dst's width, the inner index's length, the operands
+/// and whether dst's values are carried on.
+#[derive(Clone, Copy)]
+struct Job<'a> {
+    n: usize,
+    k: usize,
+    a: Operand<'a>,
+    b: Operand<'a>,
+    carry: bool,
+}
+
 /// `dst = A B` with B's rows contiguous (`b.cs == 1`); with `carry`, `dst += A B`, each
 /// output's sum going on from the value in dst.
 #[inline(never)]
@@ -19,64 +30,53 @@ pub fn product(
     carry: bool,
 ) {
     debug_assert_eq!(b.cs, 1);
+    let job = Job { n, k, a, b, carry };
     let mut i = 0;
     if n < 4 {
         // Too narrow for vectors along a row (the output layers' forward pass): vectors
         // down the columns instead, eight rows at a time.
         while i + 8 <= m {
-            narrow::<2>(i, (n, k), dst, a, b, carry);
+            narrow::<2>(job, i, dst);
             i += 8;
         }
         if i + 4 <= m {
-            narrow::<1>(i, (n, k), dst, a, b, carry);
+            narrow::<1>(job, i, dst);
             i += 4;
         }
     }
     while i < m {
         let rows = (m - i).min(MR);
         match rows {
-            4 => band::<4>(i, (n, k), dst, a, b, carry),
-            3 => band::<3>(i, (n, k), dst, a, b, carry),
-            2 => band::<2>(i, (n, k), dst, a, b, carry),
-            _ => band::<1>(i, (n, k), dst, a, b, carry),
+            4 => band::<4>(job, i, dst),
+            3 => band::<3>(job, i, dst),
+            2 => band::<2>(job, i, dst),
+            _ => band::<1>(job, i, dst),
         }
         i += rows;
     }
 }
 
 /// Rows `i..i + R` of dst: eight columns a block, then four, then one at a time.
-fn band<const R: usize>(
-    i: usize,
-    (n, k): (usize, usize),
-    dst: &mut [f32],
-    a: Operand,
-    b: Operand,
-    carry: bool,
-) {
+fn band<const R: usize>(job: Job, i: usize, dst: &mut [f32]) {
+    let n = job.n;
     let mut j = 0;
     while j + 8 <= n {
-        block::<R, 2>(i, j, (n, k), dst, a, b, carry);
+        block::<R, 2>(job, i, j, dst);
         j += 8;
     }
     if j + 4 <= n {
-        block::<R, 1>(i, j, (n, k), dst, a, b, carry);
+        block::<R, 1>(job, i, j, dst);
         j += 4;
     }
     for jj in j..n {
-        column::<R>(i, jj, (n, k), dst, a, b, carry);
+        column::<R>(job, i, jj, dst);
     }
 }
 
 /// Rows `i..i + 4V` of a dst of at most 3 columns: lane l of vector v holds row
 /// i + 4v + l, gathered from A's column p; a lane adds its products in the order of p.
-fn narrow<const V: usize>(
-    i: usize,
-    (n, k): (usize, usize),
-    dst: &mut [f32],
-    a: Operand,
-    b: Operand,
-    carry: bool,
-) {
+fn narrow<const V: usize>(job: Job, i: usize, dst: &mut [f32]) {
+    let Job { n, k, a, b, carry } = job;
     assert!(n < 4 && (i + 4 * V) * n <= dst.len());
     let mut acc = [[f32x4_splat(0.0); V]; 3];
     if carry {
@@ -133,16 +133,8 @@ fn narrow<const V: usize>(
 
 /// Rows `i..i + R` of column `j` of dst, one product at a time in the order of p.
 #[inline(never)]
-#[allow(clippy::too_many_arguments)]
-fn column<const R: usize>(
-    i: usize,
-    j: usize,
-    (n, k): (usize, usize),
-    dst: &mut [f32],
-    a: Operand,
-    b: Operand,
-    carry: bool,
-) {
+fn column<const R: usize>(job: Job, i: usize, j: usize, dst: &mut [f32]) {
+    let Job { n, k, a, b, carry } = job;
     for r in 0..R {
         let mut acc = if carry { dst[(i + r) * n + j] } else { 0.0 };
         for p in 0..k {
@@ -155,16 +147,8 @@ fn column<const R: usize>(
 /// Rows `i..i + R`, columns `j..j + 4V` of dst, accumulated over the whole inner index in
 /// registers: a lane adds its products in the order of p, as [`super::plain`] does.
 #[inline(always)]
-#[allow(clippy::too_many_arguments)]
-fn block<const R: usize, const V: usize>(
-    i: usize,
-    j: usize,
-    (n, k): (usize, usize),
-    dst: &mut [f32],
-    a: Operand,
-    b: Operand,
-    carry: bool,
-) {
+fn block<const R: usize, const V: usize>(job: Job, i: usize, j: usize, dst: &mut [f32]) {
+    let Job { n, k, a, b, carry } = job;
     // The bounds were checked once for the whole product (`super::check`); within it
     // every index below is in range.
     assert!(i + R <= dst.len() / n.max(1) && j + 4 * V <= n);

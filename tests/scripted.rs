@@ -394,3 +394,38 @@ fn the_scripts_play_the_same_under_either_chaser_action() {
         }
     }
 }
+
+/// The target in the north-east corner, running north-east at 1.0, with chaser 0 at 0.35 from
+/// it (inside `clearance`, 0.4) and `second` the other chasers' places: every heading either
+/// meets a wall within the look-ahead (0.5) or passes chaser 0 closer than 0.4, so it has no
+/// way out. Returns the target's speed after one step of standing chasers (no turn brake).
+fn hemmed_in_corner(hemmed_by: usize, second: DVec2) -> f64 {
+    let v = DVec2::new;
+    let mut cfg = Config::default();
+    cfg.task.evade.hemmed_by = hemmed_by;
+    cfg.task.evade.turn_brake = 0.0; // its way out is behind it: no slowing to turn back
+    let mut sc = Scenario::new(&cfg);
+    let start = StartState {
+        chasers: vec![v(0.6, 0.6), second, v(-0.8, 0.8)],
+        target: v(0.85, 0.85),
+        obstacles: vec![v(-0.8, -0.8), v(0.8, -0.8)],
+    };
+    sc.reset_to(&start, &[0.0, 0.0, 0.0, std::f64::consts::FRAC_PI_4]);
+    sc.world.movers[3].speed = 1.0;
+    let mut rng = maddpg_e::rng::Rng::new(1);
+    sc.step(&[[0.0, -1.0]; 3], None, &mut rng);
+    sc.world.movers[3].speed
+}
+
+#[test]
+fn a_hemmed_in_target_stands_and_with_hemmed_by_only_before_that_many_chasers() {
+    let v = DVec2::new;
+    let far = v(-0.8, 0.5);
+    // The calibration's target (hemmed_by 0) brakes with one chaser near: eq. 4's speed change
+    // of -4 per s^2 for 0.1 s.
+    assert!((hemmed_in_corner(0, far) - 0.6).abs() < 1e-9);
+    // hemmed_by 2: one chaser does not hem it in, so it runs (speeds up towards 1.3).
+    assert!(hemmed_in_corner(2, far) > 1.0);
+    // A second chaser within 0.4 (0.35 south of the target) does, and it brakes again.
+    assert!((hemmed_in_corner(2, v(0.85, 0.5)) - 0.6).abs() < 1e-9);
+}

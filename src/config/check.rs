@@ -158,6 +158,8 @@ impl Config {
         c.range("task.evade.cruise", t.evade.cruise, 0.0, 1.0, false);
         c.range("task.evade.lookahead", t.evade.lookahead, 0.0, 2.0, false);
         c.range("task.evade.clearance", t.evade.clearance, 0.0, 1.0, false);
+        c.count("task.evade.hemmed_by", t.evade.hemmed_by, 0, 16);
+        c.range("task.evade.reach", t.evade.reach, 0.0, 2.0, false);
         c.range("task.evade.turn_brake", t.evade.turn_brake, 0.0, 1.0, false);
         c.range("task.walk_turn_noise", t.walk_turn_noise, 0.0, 10.0, false);
     }

@@ -61,8 +61,20 @@ pub struct EvadeConfig {
     /// How far ahead the target checks that its way is clear of walls and obstacles (0: off).
     pub lookahead: f64,
     /// A heading is a way out only if its look-ahead segment stays this far from every chaser;
-    /// with none, the hemmed-in target stands still (0: off, it always runs).
+    /// with none, the target is hemmed in and stands (but see `hemmed_by`; 0: off, it always
+    /// runs).
     pub clearance: f64,
+    /// How many chasers within `clearance` it takes to hem the target in: a target that has
+    /// no way out (none clears `clearance`) stands only with this many that near, and otherwise
+    /// runs at full speed along the heading with the most room. 0, the calibration's, and 1:
+    /// any (a lone chaser and a wall then corner it: docs/TUNING.md, "A target that one chaser
+    /// cannot corner").
+    pub hemmed_by: usize,
+    /// How much of its reach a chaser is credited with when a heading's room is measured: the
+    /// look-ahead point's distance from a chaser less `reach` times the way the chaser can go
+    /// at top speed while the target covers the look-ahead at its own (0, the calibration's:
+    /// the chasers' present positions only).
+    pub reach: f64,
     /// Slowing down to turn back: for a wanted heading more than 90 degrees off its own (error
     /// e), the speed is times 1 + turn_brake cos e (0: off; 1: it stops to turn right round).
     pub turn_brake: f64,
@@ -77,6 +89,8 @@ impl Default for EvadeConfig {
             cruise: 0.5,
             lookahead: 0.5,
             clearance: 0.4,
+            hemmed_by: 0,
+            reach: 0.0,
             turn_brake: 0.75,
         }
     }

@@ -35,9 +35,13 @@ impl Scenario {
                 let mut dir = flee.normalize_or_zero() + self.repulsion(me.pos);
                 dir += DVec2::new(rng.normal(), rng.normal()) * task.evade.noise;
                 let (dir, free) = self.avoid_traps(me.pos, dir);
-                let frac = if !free {
-                    0.0 // hemmed in: no way out that clears the chasers, so it stands
-                } else if nearest < task.evade.panic_range {
+                // Hemmed in: no way out clears the chasers, so it stands; with `hemmed_by`,
+                // only if that many chasers are near, and otherwise it runs.
+                let hemmed = !free
+                    && self.chasers_within(me.pos, task.evade.clearance) >= task.evade.hemmed_by;
+                let frac = if hemmed {
+                    0.0
+                } else if !free || nearest < task.evade.panic_range {
                     1.0
                 } else {
                     task.evade.cruise
@@ -106,10 +110,27 @@ impl Scenario {
         // or more: one that leads away from chaser c (u.d >= 0, d = p - c) never nears it.
         let mut room2 = [f64::INFINITY; H];
         let mut passes = [true; H];
+        // With `reach` > 0 a chaser's room is less the way it can go while the target covers
+        // the look-ahead; the squared form below is kept for reach 0 (the calibration's, bit
+        // for bit), and the credited room is squared back for the comparison.
+        let reach =
+            self.cfg.task.evade.reach * w.cfg.chaser.max_speed * look / w.cfg.target.max_speed;
         for c in w.chasers() {
             let d = p - c.pos;
             for k in 0..H {
-                room2[k] = room2[k].min(sq(d, u[k]));
+                let d2 = if reach > 0.0 {
+                    // Apollonius: at a third, two thirds and all of the look-ahead, how far
+                    // the target would be outside the disc the chaser can have covered by then.
+                    let near = ((-u[k].dot(d)) / look).clamp(0.0, 1.0); // closest approach
+                    let room = [near, 1.0 / 3.0, 2.0 / 3.0, 1.0]
+                        .map(|f| (d + u[k] * (f * look)).length() - f * reach)
+                        .into_iter()
+                        .fold(f64::INFINITY, f64::min);
+                    room.max(0.0) * room.max(0.0)
+                } else {
+                    sq(d, u[k])
+                };
+                room2[k] = room2[k].min(d2);
                 let along = (-u[k].dot(d)).min(look);
                 passes[k] &= along <= 0.0 || (d + u[k] * along).length_squared() >= clear * clear;
             }
@@ -131,6 +152,15 @@ impl Scenario {
             (true, Some(u)) => (u, true),
             (true, None) => (best.1, false),
         }
+    }
+
+    /// How many chasers are within `range` of `p` (centre to centre).
+    fn chasers_within(&self, p: DVec2, range: f64) -> usize {
+        self.world
+            .chasers()
+            .iter()
+            .filter(|c| c.pos.distance_squared(p) <= range * range)
+            .count()
     }
 
     /// Push away from walls and obstacles closer than `repel_range`: `1/gap - 1/range` along

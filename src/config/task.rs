@@ -71,9 +71,10 @@ pub struct EvadeConfig {
     /// cannot corner").
     pub hemmed_by: usize,
     /// How much of its reach a chaser is credited with when a heading's room is measured: the
-    /// look-ahead point's distance from a chaser less `reach` times the way the chaser can go
-    /// at top speed while the target covers the look-ahead at its own (0, the calibration's:
-    /// the chasers' present positions only).
+    /// least distance from the chaser at the closest approach and at a third, two thirds and
+    /// all of the look-ahead, each less `reach` times the way the chaser can go at top speed
+    /// while the target gets there at its own (0, the calibration's: the look-ahead point's
+    /// distance from the chasers' present positions).
     pub reach: f64,
     /// Slowing down to turn back: for a wanted heading more than 90 degrees off its own (error
     /// e), the speed is times 1 + turn_brake cos e (0: off; 1: it stops to turn right round).

@@ -25,11 +25,14 @@ impl Scenario {
             TargetBehaviour::Evade => {
                 let mut flee = DVec2::ZERO;
                 let mut nearest2 = f64::INFINITY;
+                let clear2 = task.evade.clearance * task.evade.clearance;
+                let mut within_clearance = 0; // for `hemmed_by`
                 for c in self.world.chasers() {
                     let d = me.pos - c.pos;
                     let len2 = d.length_squared().max(1e-6);
                     flee += d / len2; // sum of (p_t - p_i) / |p_t - p_i|^2
                     nearest2 = nearest2.min(len2);
+                    within_clearance += usize::from(len2 <= clear2);
                 }
                 let nearest = nearest2.sqrt();
                 let mut dir = flee.normalize_or_zero() + self.repulsion(me.pos);
@@ -37,8 +40,7 @@ impl Scenario {
                 let (dir, free) = self.avoid_traps(me.pos, dir);
                 // Hemmed in: no way out clears the chasers, so it stands; with `hemmed_by`,
                 // only if that many chasers are near, and otherwise it runs.
-                let hemmed = !free
-                    && self.chasers_within(me.pos, task.evade.clearance) >= task.evade.hemmed_by;
+                let hemmed = !free && within_clearance >= task.evade.hemmed_by;
                 let frac = if hemmed {
                     0.0
                 } else if !free || nearest < task.evade.panic_range {
@@ -110,20 +112,21 @@ impl Scenario {
         // or more: one that leads away from chaser c (u.d >= 0, d = p - c) never nears it.
         let mut room2 = [f64::INFINITY; H];
         let mut passes = [true; H];
-        // With `reach` > 0 a chaser's room is less the way it can go while the target covers
-        // the look-ahead; the squared form below is kept for reach 0 (the calibration's, bit
-        // for bit), and the credited room is squared back for the comparison.
-        let reach =
+        // With `task.evade.reach` > 0 a chaser's room is less the way it can go while the
+        // target covers the look-ahead (`chaser_reach`, not the obstacles' `reach` above); the
+        // squared form below is kept for 0 (the calibration's, bit for bit), and the credited
+        // room is squared back for the comparison.
+        let chaser_reach =
             self.cfg.task.evade.reach * w.cfg.chaser.max_speed * look / w.cfg.target.max_speed;
         for c in w.chasers() {
             let d = p - c.pos;
             for k in 0..H {
-                let d2 = if reach > 0.0 {
+                let d2 = if chaser_reach > 0.0 {
                     // Apollonius: at a third, two thirds and all of the look-ahead, how far
                     // the target would be outside the disc the chaser can have covered by then.
                     let near = ((-u[k].dot(d)) / look).clamp(0.0, 1.0); // closest approach
                     let room = [near, 1.0 / 3.0, 2.0 / 3.0, 1.0]
-                        .map(|f| (d + u[k] * (f * look)).length() - f * reach)
+                        .map(|f| (d + u[k] * (f * look)).length() - f * chaser_reach)
                         .into_iter()
                         .fold(f64::INFINITY, f64::min);
                     room.max(0.0) * room.max(0.0)
@@ -152,15 +155,6 @@ impl Scenario {
             (true, Some(u)) => (u, true),
             (true, None) => (best.1, false),
         }
-    }
-
-    /// How many chasers are within `range` of `p` (centre to centre).
-    fn chasers_within(&self, p: DVec2, range: f64) -> usize {
-        self.world
-            .chasers()
-            .iter()
-            .filter(|c| c.pos.distance_squared(p) <= range * range)
-            .count()
     }
 
     /// Push away from walls and obstacles closer than `repel_range`: `1/gap - 1/range` along

@@ -168,8 +168,8 @@ reference:
 # The paper's scale (Tables 4 and 5, docs/RESULTS.md): the `paper` preset, all three algorithms,
 # report seeds 11-15, one comparison per experiment in results/paper-E. Resumable: a comparison
 # that exists is continued (finished runs kept, the others resume from their checkpoints), a
-# missing one is planned first. Two runs at a time (RESULTS_JOBS), under nice; 15 runs of
-# 30,000 episodes took 43-47 minutes a comparison on two cores (docs/RESULTS.md).
+# missing one is planned first. Two runs at a time (RESULTS_JOBS), under nice (docs/RESULTS.md
+# gives each comparison's wall time on two cores).
 RESULTS_EXPERIMENTS ?= fixed1 fixed2 random
 RESULTS_SEEDS ?= 11-15
 RESULTS_JOBS ?= 2
@@ -183,8 +183,10 @@ results: tools-rust
 # The ablations (docs/RESULTS.md): each of SPEC's and the task issue's choices the other way, on
 # fixed1 with the paper preset and report seeds 11-13, one resumable `compare` per arm in
 # results/ablation-NAME (planned if missing, then resumed). The baseline arm is
-# results/paper-fixed1 itself. The committed arms ran on the paper preset before issue 29
-# (their baseline: results/before29-paper-fixed1); move one aside to rerun it on today's.
+# results/paper-fixed1 itself. The committed arms ran on the paper preset of before its update
+# round every 25 steps (every 100; their baseline: results/u100-paper-fixed1), the
+# results/before29-* arms on the one before issue 29 (results/before29-paper-fixed1); move one
+# aside to rerun it on today's.
 # ABLATIONS="touch causal" runs some. Each arm: name, preset, algorithms, config changes
 # (emotion-only changes run MADDPG-E alone; the others do not read the emotion config).
 ABLATION_ARMS := \
@@ -239,7 +241,8 @@ map: tools-rust
 # The map's cells at the paper's scale (issue 30): the `paper` preset, report seeds 11-15, the three
 # algorithms, one resumable `compare` per cell in results/map-CELL-paper. MAP_PAPER names the
 # cells: the two where the browser-scale map differs most (docs/RESULTS.md: P(E > MADDPG) 0.09
-# and 0.80 on the average score).
+# and 0.80 on the average score). The committed cells ran on the preset's update round every 100
+# steps (their config.json; the preset has 25 since): move one aside to rerun it on today's.
 MAP_PAPER ?= evade-dense-random random-sparse-random
 MAP_PAPER_SEEDS ?= 11-15
 map-paper: tools-rust
@@ -257,20 +260,24 @@ map-paper: tools-rust
 # beside each rung the `still` and `nearest` teams on the same task (`eval --policy`, 300
 # episodes, in the rung's folder as still.json and nearest.json). Each rung prints one row
 # (LADDER_ROW). LADDER="ii ii-spec" runs some; tuning seeds by default (LADDER_SEEDS=11-15
-# reports); LADDER_FLAGS adds compare flags (`--episodes 10000`).
+# reports); LADDER_FLAGS adds compare flags (`--episodes 10000`). Every rung but (iv) keeps the
+# update round every 100 steps that the `paper` preset had when they ran (UPDATE_100; the
+# preset's 25 came after, docs/TUNING.md "The update ratio at the paper's scale"), so the
+# committed results/ladder-i ... iii are what this reruns; (iv) is the preset's own task.
+UPDATE_100 := --set train.update_every=100
 SPEC_INTERFACE := --set task.obs_frame=world --set task.obs_target=offset
 MPE_RADII := --set world.chaser.radius=0.075 --set world.target.radius=0.05 --set world.obstacle_radius=0.2
 LADDER_RUNGS := \
-  "i|--set world.dynamics=mpe $(SPEC_INTERFACE) $(MPE_RADII) --set task.target=random --set task.criterion=touch" \
-  "ii|--set task.target=random --set task.criterion=touch" \
-  "iii|--set task.target=random --set task.criterion=contain" \
+  "i|$(UPDATE_100) --set world.dynamics=mpe $(SPEC_INTERFACE) $(MPE_RADII) --set task.target=random --set task.criterion=touch" \
+  "ii|$(UPDATE_100) --set task.target=random --set task.criterion=touch" \
+  "iii|$(UPDATE_100) --set task.target=random --set task.criterion=contain" \
   "iv|--set task.criterion=contain" \
-  "ii-spec|$(SPEC_INTERFACE) --set task.target=random --set task.criterion=touch" \
-  "ii-offset|--set task.obs_target=offset --set task.target=random --set task.criterion=touch" \
-  "ii-world|--set task.obs_frame=world --set task.target=random --set task.criterion=touch" \
-  "ii-speed|--set task.chaser_action=speed --set task.target=random --set task.criterion=touch" \
-  "iii-mpe-radii|$(MPE_RADII) --set task.target=random --set task.criterion=contain" \
-  "iii-swept|--set task.swept=true --set task.target=random --set task.criterion=contain"
+  "ii-spec|$(UPDATE_100) $(SPEC_INTERFACE) --set task.target=random --set task.criterion=touch" \
+  "ii-offset|$(UPDATE_100) --set task.obs_target=offset --set task.target=random --set task.criterion=touch" \
+  "ii-world|$(UPDATE_100) --set task.obs_frame=world --set task.target=random --set task.criterion=touch" \
+  "ii-speed|$(UPDATE_100) --set task.chaser_action=speed --set task.target=random --set task.criterion=touch" \
+  "iii-mpe-radii|$(UPDATE_100) $(MPE_RADII) --set task.target=random --set task.criterion=contain" \
+  "iii-swept|$(UPDATE_100) --set task.swept=true --set task.target=random --set task.criterion=contain"
 # One row per rung: each seed's average score (5 x success) over the run's last 5,000 episodes
 # (or last sixth), beside the first's, and the seeds on which it is above `still`'s and rising.
 define LADDER_ROW

@@ -260,17 +260,17 @@ map-paper: tools-rust
 # beside each rung the `still` and `nearest` teams on the same task (`eval --policy`, 300
 # episodes, in the rung's folder as still.json and nearest.json). Each rung prints one row
 # (LADDER_ROW). LADDER="ii ii-spec" runs some; tuning seeds by default (LADDER_SEEDS=11-15
-# reports); LADDER_FLAGS adds compare flags (`--episodes 10000`). Every rung but (iv) keeps the
-# update round every 100 steps that the `paper` preset had when they ran (UPDATE_100; the
-# preset's 25 came after, docs/TUNING.md "The update ratio at the paper's scale"), so the
-# committed results/ladder-i ... iii are what this reruns; (iv) is the preset's own task.
+# reports); LADDER_FLAGS adds compare flags (`--episodes 10000`). The four rungs run at the
+# preset's update round every 25 steps (results/ladder-i ... iv); the probes after them keep the
+# 100 the preset had when docs/TUNING.md's tables were made (UPDATE_100; the preset's 25 came
+# after, TUNING.md "The update ratio at the paper's scale"), so this reruns those tables.
 UPDATE_100 := --set train.update_every=100
 SPEC_INTERFACE := --set task.obs_frame=world --set task.obs_target=offset
 MPE_RADII := --set world.chaser.radius=0.075 --set world.target.radius=0.05 --set world.obstacle_radius=0.2
 LADDER_RUNGS := \
-  "i|$(UPDATE_100) --set world.dynamics=mpe $(SPEC_INTERFACE) $(MPE_RADII) --set task.target=random --set task.criterion=touch" \
-  "ii|$(UPDATE_100) --set task.target=random --set task.criterion=touch" \
-  "iii|$(UPDATE_100) --set task.target=random --set task.criterion=contain" \
+  "i|--set world.dynamics=mpe $(SPEC_INTERFACE) $(MPE_RADII) --set task.target=random --set task.criterion=touch" \
+  "ii|--set task.target=random --set task.criterion=touch" \
+  "iii|--set task.target=random --set task.criterion=contain" \
   "iv|--set task.criterion=contain" \
   "ii-spec|$(UPDATE_100) $(SPEC_INTERFACE) --set task.target=random --set task.criterion=touch" \
   "ii-offset|$(UPDATE_100) --set task.obs_target=offset --set task.target=random --set task.criterion=touch" \

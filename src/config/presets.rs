@@ -58,10 +58,11 @@ impl Config {
     ///
     /// `paper` is Table 2 on the task issue 29 calibrated on plain MADDPG (docs/DESIGN.md's
     /// table: the chaser's own frame and the target's bearing, radii that agree with Table 3,
-    /// r3's lambda 0.001, an update round every 25 steps). `browser` is that task and interface at what a tab can train
-    /// ([`tab_sized`], 10,000 episodes, an actor lr of 1e-3 against Table 2's 1e-2). `touch` is
-    /// the `browser` preset of the earlier measurements: SPEC's interface and radii, DDPG's
-    /// learning rates, MPE's collision test and the target from before the calibration.
+    /// r3's lambda 0.001, an update round every 25 steps). `browser` is that task and interface
+    /// at what a tab can train ([`tab_sized`], 10,000 episodes, an actor lr of 1e-3 against
+    /// Table 2's 1e-2). `touch` is the `browser` preset of the earlier measurements: SPEC's
+    /// interface and radii, DDPG's learning rates, MPE's collision test and the target from
+    /// before the calibration.
     ///
     /// ```
     /// use maddpg_e::config::{Config, Criterion};
@@ -106,7 +107,7 @@ impl Config {
                 // steps is openai/maddpg's): at 100 plain MADDPG's average score on random
                 // starts reached 2.0 on 2 of 7 tuning seeds, at 25 on 10 of 10 (2.78-3.44), and
                 // both fixed starts on 10 of 10 (docs/TUNING.md, "The update ratio at the
-                // paper's scale"). A run takes about four times as long.
+                // paper's scale"). A random-start run takes 2.5-4.5 times as long.
                 c.train.update_every = 25;
             }
             "browser" => {

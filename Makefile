@@ -183,10 +183,10 @@ results: tools-rust
 # The ablations (docs/RESULTS.md): each of SPEC's and the task issue's choices the other way, on
 # fixed1 with the paper preset and report seeds 11-13, one resumable `compare` per arm in
 # results/ablation-NAME (planned if missing, then resumed). The baseline arm is
-# results/paper-fixed1 itself. The committed arms ran on the paper preset of before its update
-# round every 25 steps (every 100; their baseline: results/u100-paper-fixed1), the
-# results/before29-* arms on the one before issue 29 (results/before29-paper-fixed1); move one
-# aside to rerun it on today's.
+# results/paper-fixed1 itself. The committed arms ran on today's preset; results/u100-ablation-*
+# on the one before its update round every 25 steps (every 100; their baseline:
+# results/u100-paper-fixed1), results/before29-* on the one before issue 29
+# (results/before29-paper-fixed1).
 # ABLATIONS="touch causal" runs some. Each arm: name, preset, algorithms, config changes
 # (emotion-only changes run MADDPG-E alone; the others do not read the emotion config).
 ABLATION_ARMS := \
@@ -241,8 +241,9 @@ map: tools-rust
 # The map's cells at the paper's scale (issue 30): the `paper` preset, report seeds 11-15, the three
 # algorithms, one resumable `compare` per cell in results/map-CELL-paper. MAP_PAPER names the
 # cells: the two where the browser-scale map differs most (docs/RESULTS.md: P(E > MADDPG) 0.09
-# and 0.80 on the average score). The committed cells ran on the preset's update round every 100
-# steps (their config.json; the preset has 25 since): move one aside to rerun it on today's.
+# and 0.80 on the average score). evade-dense-random is Table 5's task: its committed cell holds
+# results/paper-random's runs. random-sparse-random ran on the preset's update round every 100
+# steps (its config.json; the preset has 25 since): move it aside to rerun it on today's.
 MAP_PAPER ?= evade-dense-random random-sparse-random
 MAP_PAPER_SEEDS ?= 11-15
 map-paper: tools-rust

@@ -242,8 +242,8 @@ map: tools-rust
 # algorithms, one resumable `compare` per cell in results/map-CELL-paper. MAP_PAPER names the
 # cells: the two where the browser-scale map differs most (docs/RESULTS.md: P(E > MADDPG) 0.09
 # and 0.80 on the average score). evade-dense-random is Table 5's task: its committed cell holds
-# results/paper-random's runs. random-sparse-random ran on the preset's update round every 100
-# steps (its config.json; the preset has 25 since): move it aside to rerun it on today's.
+# results/paper-random's runs. Both are at the preset's update round every 25 steps; at 100,
+# results/u100-map-random-sparse-random-paper and results/u100-paper-random.
 MAP_PAPER ?= evade-dense-random random-sparse-random
 MAP_PAPER_SEEDS ?= 11-15
 map-paper: tools-rust

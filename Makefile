@@ -241,10 +241,12 @@ map: tools-rust
 # The map's cells at the paper's scale (issue 30): the `paper` preset, report seeds 11-15, the three
 # algorithms, one resumable `compare` per cell in results/map-CELL-paper. MAP_PAPER names the
 # cells: the two where the browser-scale map differs most (docs/RESULTS.md: P(E > MADDPG) 0.09
-# and 0.80 on the average score). evade-dense-random is Table 5's task: its committed cell holds
-# results/paper-random's runs. Both are at the preset's update round every 25 steps; at 100,
-# results/u100-map-random-sparse-random-paper and results/u100-paper-random.
-MAP_PAPER ?= evade-dense-random random-sparse-random
+# and 0.80 on the average score). The first, evade-dense-random, is Table 5's task itself
+# (`make results`' results/paper-random, the same plan and config), so only the second runs by
+# default; MAP_PAPER=evade-dense-random runs it as a cell of its own. Both are at the preset's
+# update round every 25 steps; at 100, results/u100-map-random-sparse-random-paper and
+# results/u100-paper-random.
+MAP_PAPER ?= random-sparse-random
 MAP_PAPER_SEEDS ?= 11-15
 map-paper: tools-rust
 	cargo build --release --quiet --bin maddpg-e

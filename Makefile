@@ -17,7 +17,7 @@ PY := $(VENV)/bin/python
 .PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm bench-scaling bench-ratios \
         test-browser tools-chromium tools-cluster test-cluster \
         mpe2-fixtures native bench-env bench-update bench-browser bench-first-chart reference results bench \
-        ablations map map-paper ladder mpe2-fixtures-commit rliable-fixtures rliable-fixtures-commit
+        ablations ablations-table map map-paper ladder mpe2-fixtures-commit rliable-fixtures rliable-fixtures-commit
 
 serve: tools pkg
 	cd www && npx vite --port $(PORT)
@@ -211,6 +211,19 @@ ablations: tools-rust
 	  [ -f $$d/compare.json ] || target/release/maddpg-e compare --preset $$preset --experiment fixed1 \
 	    --seeds $(ABLATION_SEEDS) --algos $$algos $$sets --out $$d --plan > /dev/null; \
 	  nice target/release/maddpg-e compare --resume $$d --jobs $(RESULTS_JOBS); done
+	@$(MAKE) --no-print-directory ablations-table
+
+# The ablation table of docs/RESULTS.md, from the gathered arms' runs.csv and compare.json alone
+# (`maddpg-e ablations`: each arm against results/paper-fixed1's same algorithm on the arms'
+# seeds; the change column is the config fields in which an arm's request differs). The arms at
+# 100: ABLATION_PREFIX=u100- (baseline results/u100-paper-fixed1); tests/results.rs checks that
+# RESULTS.md holds both tables as the command prints them. An arm not run yet is left out.
+ABLATION_PREFIX ?=
+ablations-table: tools-rust
+	cargo build --release --quiet --bin maddpg-e
+	@arms=(); for arm in $(ABLATION_ARMS); do IFS='|' read -r name rest <<< "$$arm"; \
+	  d=results/$(ABLATION_PREFIX)ablation-$$name; [ -f $$d/runs.csv ] && arms+=("$$d"); done; \
+	  target/release/maddpg-e ablations --baseline results/$(ABLATION_PREFIX)paper-fixed1 "$${arms[@]}"
 
 # Issue 30's map: where does the emotion reward help? At the browser preset's scale, report seeds
 # 11-20, the three algorithms and the control (maddpg-2re: MADDPG with r_e counted twice, what

@@ -310,3 +310,86 @@ fn the_page_report_is_the_browser_preset_and_the_earlier_one_had_the_teacher() {
         );
     }
 }
+
+/// The arms' names in the Makefile's `ABLATION_ARMS` order (`"NAME|preset|algos|sets"`).
+fn ablation_arms() -> Vec<String> {
+    let make = std::fs::read_to_string(root().join("Makefile")).unwrap();
+    let start = make
+        .find("ABLATION_ARMS := \\\n")
+        .expect("the Makefile lists ABLATION_ARMS");
+    let mut names = Vec::new();
+    for line in make[start..].lines().skip(1) {
+        let name = line
+            .trim()
+            .trim_start_matches('"')
+            .split('|')
+            .next()
+            .unwrap();
+        names.push(name.to_string());
+        if !line.trim_end().ends_with('\\') {
+            break;
+        }
+    }
+    names
+}
+
+/// `maddpg-e ablations` on the arms `results/{prefix}ablation-NAME` that exist, run from the
+/// repository's root so that the baseline's path prints as the docs write it.
+fn ablation_table(prefix: &str) -> (usize, String) {
+    let mut cmd = Command::new(BIN);
+    cmd.current_dir(root()).args([
+        "ablations",
+        "--baseline",
+        &format!("results/{prefix}paper-fixed1"),
+    ]);
+    let mut n = 0;
+    for name in ablation_arms() {
+        let d = format!("results/{prefix}ablation-{name}");
+        if root().join(&d).join("runs.csv").exists() {
+            cmd.arg(d);
+            n += 1;
+        }
+    }
+    let out = cmd.output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    (n, String::from_utf8(out.stdout).unwrap())
+}
+
+#[test]
+fn the_ablation_tables_in_results_md_are_what_the_command_prints() {
+    let doc = std::fs::read_to_string(root().join("docs/RESULTS.md")).unwrap();
+    // Today's arms and those at an update every 100 steps: byte for byte.
+    for prefix in ["", "u100-"] {
+        let (n, table) = ablation_table(prefix);
+        assert!(n >= 10, "{prefix}ablation-*: {n} arms");
+        assert!(
+            doc.contains(&table),
+            "docs/RESULTS.md does not hold `make ablations-table ABLATION_PREFIX={prefix}`'s table:\n{table}"
+        );
+    }
+    // Before issue 29: the numbers. Its change column was written by the script of the time
+    // (`--preset touch` for what was then the browser preset; today's config reads those
+    // requests with fields they predate), so each row is compared without it.
+    let (n, table) = ablation_table("before29-");
+    assert_eq!(n, 11);
+    let without_change = |row: &str| {
+        let mut cells: Vec<&str> = row.split(" | ").collect();
+        cells.remove(1);
+        cells.join(" | ")
+    };
+    let rows: Vec<String> = doc
+        .lines()
+        .filter(|l| l.starts_with("| "))
+        .map(without_change)
+        .collect();
+    for line in table.lines().skip(2) {
+        assert!(
+            rows.contains(&without_change(line)),
+            "docs/RESULTS.md's before-29 table lacks: {line}"
+        );
+    }
+}

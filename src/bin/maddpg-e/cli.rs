@@ -1,5 +1,5 @@
 //! Argument parsing and dispatch, one file per command (`rollout.rs`, `train.rs`, `compare.rs`,
-//! `eval.rs`, `bench.rs`, `map.rs`). Errors are printed as one line; the exit code is non-zero.
+//! `eval.rs`, `bench.rs`, `map.rs`, `ablations.rs`). Errors are printed as one line; the exit code is non-zero.
 
 use std::path::PathBuf;
 
@@ -33,6 +33,9 @@ enum Command {
 
     /// Issue 30's map from its gathered cells (results/map-*): the page's index and table.
     Map(crate::map::MapArgs),
+
+    /// The ablation table of docs/RESULTS.md: each arm against the baseline's same algorithm.
+    Ablations(crate::ablations::AblationsArgs),
 }
 
 /// How a run's config is made: the preset, then --config, then the flags, then each --set.
@@ -147,6 +150,7 @@ fn run(cmd: Command) -> Result<i32, Error> {
         Command::Eval(a) => crate::eval::run(a),
         Command::Bench(a) => crate::bench::run(a),
         Command::Map(a) => crate::map::run(a),
+        Command::Ablations(a) => crate::ablations::run(a),
     }
 }
 

@@ -4,6 +4,8 @@
 //! `wasm-pack test` can build the package.
 
 #[cfg(not(target_arch = "wasm32"))]
+mod ablations;
+#[cfg(not(target_arch = "wasm32"))]
 mod bench;
 #[cfg(not(target_arch = "wasm32"))]
 mod cli;

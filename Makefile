@@ -181,7 +181,7 @@ results: tools-rust
 	  nice target/release/maddpg-e compare --resume $$d --jobs $(RESULTS_JOBS); done
 
 # The ablations (docs/RESULTS.md): each of SPEC's and the task issue's choices the other way, on
-# fixed1 with the paper preset and report seeds 11-13, one resumable `compare` per arm in
+# fixed1 with the paper preset and report seeds 11-15 (the learned target's arm 11-13), one resumable `compare` per arm in
 # results/ablation-NAME (planned if missing, then resumed). The baseline arm is
 # results/paper-fixed1 itself. The committed arms ran on today's preset; results/u100-ablation-*
 # on the one before its update round every 25 steps (every 100; their baseline:
@@ -202,7 +202,7 @@ ABLATION_ARMS := \
   "target-learned|paper|maddpg-e,maddpg|--set task.target=learned" \
   "browser-preset|touch|maddpg-e,maddpg-icm,maddpg|--set task.criterion=contain"
 ABLATIONS ?=
-ABLATION_SEEDS ?= 11-13
+ABLATION_SEEDS ?= 11-15
 ablations: tools-rust
 	cargo build --release --quiet --bin maddpg-e
 	@for arm in $(ABLATION_ARMS); do IFS='|' read -r name preset algos sets <<< "$$arm"; \

@@ -532,6 +532,8 @@ fn the_control_arm_runs_as_maddpg_with_r_e_twice_under_its_own_name() {
     let md = std::fs::read_to_string(dir.join("summary.md")).unwrap();
     assert!(md.contains("## What the emotion module did"));
     // Without the per-episode CSVs (a clone), gathering again keeps the blocks it had.
+    let with_episodes = base.join("seed3-with-episodes");
+    copy_dir(&dir.join("maddpg-e/seed3"), &with_episodes);
     std::fs::remove_file(dir.join("maddpg-e/seed3/episodes.csv")).unwrap();
     ok(cmd(&["compare", "--gather", dir.to_str().unwrap()])
         .output()
@@ -543,6 +545,24 @@ fn the_control_arm_runs_as_maddpg_with_r_e_twice_under_its_own_name() {
     assert!(std::fs::read_to_string(dir.join("summary.md"))
         .unwrap()
         .contains("What the emotion module did"));
+    // A seed added to such a clone (its run with `episodes.csv`): its blocks are computed, the
+    // earlier seed's kept from the file. (The added run is seed 3's copy, so its rows are seed 3's.)
+    copy_dir(&with_episodes, &dir.join("maddpg-e/seed4"));
+    ok(cmd(&["compare", "--gather", dir.to_str().unwrap()])
+        .output()
+        .unwrap());
+    let merged = std::fs::read_to_string(dir.join("emotion-blocks.csv")).unwrap();
+    let seed4: String = blocks
+        .lines()
+        .skip(1)
+        .map(|l| l.replacen("maddpg-e,3,", "maddpg-e,4,", 1) + "\n")
+        .collect();
+    assert_eq!(merged, blocks.clone() + &seed4);
+    std::fs::remove_dir_all(dir.join("maddpg-e/seed4")).unwrap();
+    std::fs::write(dir.join("emotion-blocks.csv"), &blocks).unwrap();
+    ok(cmd(&["compare", "--gather", dir.to_str().unwrap()])
+        .output()
+        .unwrap());
     // `maddpg-e map` reads a cell by its folder's name: the index, the table, the curves.
     let cell = base.join("map-evade-sparse-fixed1");
     std::fs::rename(&dir, &cell).unwrap();
@@ -827,4 +847,14 @@ fn the_teacher_is_an_opt_in_flag_that_config_json_shows() {
     assert_eq!(&taught["dagger"], 100.0);
     assert_eq!(&taught["demo_policy"], "wait");
     let _ = std::fs::remove_dir_all(&base);
+}
+
+fn copy_dir(from: &Path, to: &Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        if e.file_type().unwrap().is_file() {
+            std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
+        }
+    }
 }

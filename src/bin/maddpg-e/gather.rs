@@ -181,8 +181,10 @@ pub fn gather(out: &Path) -> Result<(), Error> {
 }
 
 /// What the emotion module did in each finished MADDPG-E run (`emotion-blocks.csv`): computed
-/// from the runs' `episodes.csv` when every one has it, else read from the file an earlier
-/// gather wrote (a clone holds no per-episode CSVs; nothing computed is lost).
+/// from a run's `episodes.csv` where it has one, else that seed's rows of the file an earlier
+/// gather wrote (a clone holds no per-episode CSVs; seeds added to a committed comparison have
+/// them: nothing computed is lost). With no run to compute, or a run found in neither, the
+/// earlier file is read as it is.
 fn emotion_blocks(out: &Path) -> Result<Option<RunBlocks>, Error> {
     let file = out.join("emotion-blocks.csv");
     let runs: Vec<(u64, PathBuf)> = run_folders(out)
@@ -193,10 +195,24 @@ fn emotion_blocks(out: &Path) -> Result<Option<RunBlocks>, Error> {
     if runs.is_empty() {
         return Ok(None);
     }
-    if runs.iter().all(|(_, d)| d.join(run::EPISODES).exists()) {
+    // (A file that does not read gives no rows here; the fallback below names its error.)
+    let earlier: RunBlocks = std::fs::read_to_string(&file)
+        .ok()
+        .and_then(|text| emotion_blocks::parse_blocks_csv(&text).ok())
+        .unwrap_or_default();
+    let known = |seed: u64| earlier.iter().find(|(_, s, _)| *s == seed);
+    let computable = runs.iter().any(|(_, d)| d.join(run::EPISODES).exists());
+    let complete = runs
+        .iter()
+        .all(|(s, d)| d.join(run::EPISODES).exists() || known(*s).is_some());
+    if computable && complete {
         let mut all = Vec::new();
         for (seed, dir) in runs {
             let p = dir.join(run::EPISODES);
+            if !p.exists() {
+                all.push(known(seed).expect("checked above").clone());
+                continue;
+            }
             let text = std::fs::read_to_string(&p)
                 .map_err(|e| Error::Input(format!("cannot read {}: {e}", p.display())))?;
             let (c, e) = emotion_blocks::c_and_e(&text)

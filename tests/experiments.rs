@@ -10,6 +10,8 @@ use std::time::{Duration, Instant};
 
 use maddpg_e::experiments::summary::convergence_episode;
 
+mod common;
+
 const BIN: &str = env!("CARGO_BIN_EXE_maddpg-e");
 /// Small and quick: updates start at once, every 10 steps, on batches of 32.
 const QUICK: [&str; 6] = [
@@ -533,7 +535,7 @@ fn the_control_arm_runs_as_maddpg_with_r_e_twice_under_its_own_name() {
     assert!(md.contains("## What the emotion module did"));
     // Without the per-episode CSVs (a clone), gathering again keeps the blocks it had.
     let with_episodes = base.join("seed3-with-episodes");
-    copy_dir(&dir.join("maddpg-e/seed3"), &with_episodes);
+    common::copy_tree(&dir.join("maddpg-e/seed3"), &with_episodes);
     std::fs::remove_file(dir.join("maddpg-e/seed3/episodes.csv")).unwrap();
     ok(cmd(&["compare", "--gather", dir.to_str().unwrap()])
         .output()
@@ -547,7 +549,7 @@ fn the_control_arm_runs_as_maddpg_with_r_e_twice_under_its_own_name() {
         .contains("What the emotion module did"));
     // A seed added to such a clone (its run with `episodes.csv`): its blocks are computed, the
     // earlier seed's kept from the file. (The added run is seed 3's copy, so its rows are seed 3's.)
-    copy_dir(&with_episodes, &dir.join("maddpg-e/seed4"));
+    common::copy_tree(&with_episodes, &dir.join("maddpg-e/seed4"));
     ok(cmd(&["compare", "--gather", dir.to_str().unwrap()])
         .output()
         .unwrap());
@@ -847,14 +849,4 @@ fn the_teacher_is_an_opt_in_flag_that_config_json_shows() {
     assert_eq!(&taught["dagger"], 100.0);
     assert_eq!(&taught["demo_policy"], "wait");
     let _ = std::fs::remove_dir_all(&base);
-}
-
-fn copy_dir(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for e in std::fs::read_dir(from).unwrap() {
-        let e = e.unwrap();
-        if e.file_type().unwrap().is_file() {
-            std::fs::copy(e.path(), to.join(e.file_name())).unwrap();
-        }
-    }
 }

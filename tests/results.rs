@@ -7,6 +7,8 @@
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+mod common;
+
 const BIN: &str = env!("CARGO_BIN_EXE_maddpg-e");
 
 /// What `compare --gather` writes besides the figures.
@@ -33,19 +35,6 @@ fn comparisons() -> Vec<PathBuf> {
     out
 }
 
-fn copy_tree(from: &Path, to: &Path) {
-    std::fs::create_dir_all(to).unwrap();
-    for e in std::fs::read_dir(from).unwrap() {
-        let e = e.unwrap();
-        let t = to.join(e.file_name());
-        if e.file_type().unwrap().is_dir() {
-            copy_tree(&e.path(), &t);
-        } else {
-            std::fs::copy(e.path(), t).unwrap();
-        }
-    }
-}
-
 #[test]
 fn every_comparison_in_results_regathers_to_the_same_files() {
     let all = comparisons();
@@ -59,7 +48,7 @@ fn every_comparison_in_results_regathers_to_the_same_files() {
             dir.file_name().unwrap().to_string_lossy()
         ));
         let _ = std::fs::remove_dir_all(&copy);
-        copy_tree(&dir, &copy);
+        common::copy_tree(&dir, &copy);
         for f in GATHERED {
             std::fs::remove_file(copy.join(f)).unwrap();
         }

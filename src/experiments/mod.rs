@@ -1,6 +1,7 @@
-//! Experiments over many runs: per-run curves ([`curve`]), the ablation table ([`ablation`]), summaries over seeds ([`summary`],
+//! Experiments over many runs: per-run curves ([`curve`]), summaries over seeds ([`summary`],
 //! with the field's statistics in [`stats`] and [`field`], the learners' windows in [`windows`],
-//! what the emotion module did in [`emotion_blocks`], issue 30's map in [`map`]),
+//! what the emotion module did in [`emotion_blocks`], issue 30's map in [`map`], the ablation
+//! table in [`ablation`]),
 //! the training benchmark ([`bench`], its roofline in [`roofline`]),
 //! and figures ([`figures`] and one episode's paths, [`trajectory`]; native only).
 

@@ -1,4 +1,4 @@
-//! Helpers shared by the learner tests (`mod common;` in each).
+//! Helpers shared by the test crates (`mod common;` in each).
 
 use maddpg_e::replay::{Batch, Replay, Transition};
 use maddpg_e::rng::Rng;
@@ -55,4 +55,19 @@ pub fn run_to_end(t: &mut maddpg_e::trainer::Trainer) -> (Vec<usize>, Vec<Vec<f3
     let parts = t.snapshot_parts().unwrap();
     let (data, len) = parts.replay;
     (steps, data.chunks_exact(len).map(|r| r.to_vec()).collect())
+}
+
+/// Copies the folder `from` to `to`, subfolders included.
+#[allow(dead_code)]
+pub fn copy_tree(from: &std::path::Path, to: &std::path::Path) {
+    std::fs::create_dir_all(to).unwrap();
+    for e in std::fs::read_dir(from).unwrap() {
+        let e = e.unwrap();
+        let t = to.join(e.file_name());
+        if e.file_type().unwrap().is_dir() {
+            copy_tree(&e.path(), &t);
+        } else {
+            std::fs::copy(e.path(), t).unwrap();
+        }
+    }
 }

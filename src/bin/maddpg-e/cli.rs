@@ -1,5 +1,6 @@
 //! Argument parsing and dispatch, one file per command (`rollout.rs`, `train.rs`, `compare.rs`,
-//! `eval.rs`, `bench.rs`, `map.rs`, `ablations.rs`). Errors are printed as one line; the exit code is non-zero.
+//! `eval.rs`, `bench.rs`, `map.rs`, `ablations.rs`). Errors are printed as one line; the exit
+//! code is non-zero.
 
 use std::path::PathBuf;
 

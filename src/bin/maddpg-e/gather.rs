@@ -195,10 +195,11 @@ fn emotion_blocks(out: &Path) -> Result<Option<RunBlocks>, Error> {
     if runs.is_empty() {
         return Ok(None);
     }
-    // (A file that does not read gives no rows here; the fallback below names its error.)
-    let earlier: RunBlocks = std::fs::read_to_string(&file)
-        .ok()
-        .and_then(|text| emotion_blocks::parse_blocks_csv(&text).ok())
+    let text = std::fs::read_to_string(&file).ok();
+    // (A file that does not parse gives no rows here; the fallback below names its error.)
+    let earlier: RunBlocks = text
+        .as_deref()
+        .and_then(|t| emotion_blocks::parse_blocks_csv(t).ok())
         .unwrap_or_default();
     let known = |seed: u64| earlier.iter().find(|(_, s, _)| *s == seed);
     let computable = runs.iter().any(|(_, d)| d.join(run::EPISODES).exists());
@@ -225,10 +226,10 @@ fn emotion_blocks(out: &Path) -> Result<Option<RunBlocks>, Error> {
         // does, so that both write the same summary.md.
         return emotion_blocks::parse_blocks_csv(&csv).map(Some);
     }
-    match std::fs::read_to_string(&file) {
-        Ok(text) => emotion_blocks::parse_blocks_csv(&text)
+    match text {
+        Some(text) => emotion_blocks::parse_blocks_csv(&text)
             .map(Some)
             .map_err(|e| Error::Input(format!("{}: {e}", file.display()))),
-        Err(_) => Ok(None),
+        None => Ok(None),
     }
 }

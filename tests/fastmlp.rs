@@ -129,13 +129,15 @@ fn update_rounds_equal_candles() {
     for (a, b) in fast
         .actor_opt
         .moments()
+        .unwrap()
         .iter()
-        .chain(&fast.critic_opt.moments())
+        .chain(&fast.critic_opt.moments().unwrap())
         .zip(
             slow.actor_opt
                 .moments()
+                .unwrap()
                 .iter()
-                .chain(&slow.critic_opt.moments()),
+                .chain(&slow.critic_opt.moments().unwrap()),
         )
     {
         let (a, b) = (flat(a), flat(b));

@@ -123,7 +123,9 @@ fn gradient_clipping_per_chaser_by_hand() {
     let c = Tensor::new(&[[[3f32, 4.0]], [[0.3, 0.4]], [[0.06, 0.08]]], dev).unwrap();
     let loss = (x.as_tensor() * &c).unwrap().sum_all().unwrap();
     let mut grads = loss.backward().unwrap();
-    clip_grad_norm(&mut grads, std::slice::from_ref(&x), 0.5).unwrap();
+    let norm = clip_grad_norm(&mut grads, std::slice::from_ref(&x), 0.5).unwrap();
+    // The report: the norms before clipping, averaged over chasers, (5 + 0.5 + 0.1) / 3.
+    assert!((norm - 5.6 / 3.0).abs() < 1e-6, "{norm}");
     let g: Vec<f32> = grads
         .get(x.as_tensor())
         .unwrap()
@@ -160,6 +162,42 @@ fn soft_update_by_hand() {
         (got[0] - 2.8).abs() < 1e-6 && (got[1] - 4.7).abs() < 1e-6,
         "{got:?}"
     );
+}
+
+/// The one-pass soft update must give the bits of the three candle tensor operations every
+/// earlier run made (`tau theta + (1 - tau) theta'`), on values whose products round, with -0
+/// and denormals among them.
+#[test]
+fn soft_update_is_candles_tensor_ops_bit_for_bit() {
+    let dev = &Device::Cpu;
+    let mut rng = Rng::new(5);
+    let mut a = vec![0f32; 500];
+    let mut b = vec![0f32; 500];
+    rng.fill_normal(&mut a, 3.0);
+    rng.fill_normal(&mut b, 3.0);
+    a[..4].copy_from_slice(&[-0.0, 1e-40, -1e-39, f32::MIN_POSITIVE]);
+    b[..4].copy_from_slice(&[-0.0, -1e-40, 0.0, -f32::MIN_POSITIVE]);
+    for tau in [0.01, 0.1, 0.5] {
+        let (from, to) = (VarMap::new(), VarMap::new());
+        let var = |v: &[f32]| Var::from_tensor(&Tensor::new(v, dev).unwrap()).unwrap();
+        from.data().lock().unwrap().insert("w".into(), var(&a));
+        to.data().lock().unwrap().insert("w".into(), var(&b));
+        soft_update(&from, &to, tau).unwrap();
+        let got: Vec<f32> = to.data().lock().unwrap()["w"]
+            .as_tensor()
+            .to_vec1()
+            .unwrap();
+        let (ta, tb) = (
+            Tensor::new(&a[..], dev).unwrap(),
+            Tensor::new(&b[..], dev).unwrap(),
+        );
+        let want: Vec<f32> = ((ta * tau).unwrap() + (tb * (1.0 - tau)).unwrap())
+            .unwrap()
+            .to_vec1()
+            .unwrap();
+        let bits = |v: &[f32]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&got), bits(&want), "tau {tau}");
+    }
 }
 
 /// A config that trains a few episodes with updates from early on.

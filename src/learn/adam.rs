@@ -4,10 +4,15 @@
 //! candle's `AdamW` keeps its moments private, so a checkpoint could not hold them. This is the
 //! same arithmetic as candle-nn 0.11's `AdamW::step` with `weight_decay: 0` (plain Adam, as in
 //! openai/maddpg), operation for operation, so runs are bit-identical to the ones made with it
-//! (`tests/learners.rs` checks one step against candle's):
+//! (`tests/learners.rs` checks twenty steps against candle's, bit for bit):
 //!
 //! `m = beta1 m + (1 - beta1) g`, `v = beta2 v + (1 - beta2) g^2`,
 //! `theta -= lr (m / (1 - beta1^t)) / (sqrt(v / (1 - beta2^t)) + eps)`.
+//!
+//! candle computes that as eleven tensor operations a parameter, each a pass over it and a new
+//! buffer; here it is one loop over plain f32 moments, with each of candle's roundings in its
+//! order: a tensor times a float is candle's `affine`, `x * (c as f32) + 0.0` (the `+ 0.0`
+//! turns -0 into +0, so it stays), and a tensor plus a float `x * 1.0 + (c as f32)`.
 //!
 //! ```
 //! use candle_core::{Device, Tensor, Var};
@@ -25,6 +30,8 @@
 use candle_core::backprop::GradStore;
 use candle_core::{Tensor, Var};
 
+use crate::learn::nets::flat_f32;
+
 use crate::error::{Error, Result};
 
 /// candle-nn's `ParamsAdamW` defaults (PyTorch's): beta1 0.9, beta2 0.999, eps 1e-8.
@@ -32,11 +39,11 @@ const BETA1: f64 = 0.9;
 const BETA2: f64 = 0.999;
 const EPS: f64 = 1e-8;
 
-/// One parameter and its two moments.
+/// One parameter and its two moments (flat, in the parameter's row-major order).
 struct Slot {
     var: Var,
-    m: Var,
-    v: Var,
+    m: Vec<f32>,
+    v: Vec<f32>,
 }
 
 /// Adam over a fixed list of variables.
@@ -52,10 +59,16 @@ impl Adam {
         let slots = vars
             .into_iter()
             .map(|var| {
-                let zeros = || Var::zeros(var.shape(), var.dtype(), var.device());
+                if var.dtype() != candle_core::DType::F32 {
+                    return Err(Error::Checkpoint(format!(
+                        "Adam works on f32 parameters, not {:?}",
+                        var.dtype()
+                    )));
+                }
+                let len = var.elem_count();
                 Ok(Slot {
-                    m: zeros()?,
-                    v: zeros()?,
+                    m: vec![0.0; len],
+                    v: vec![0.0; len],
                     var,
                 })
             })
@@ -87,28 +100,39 @@ impl Adam {
         self.step_t += 1;
         let scale_m = 1f64 / (1f64 - BETA1.powi(self.step_t as i32));
         let scale_v = 1f64 / (1f64 - BETA2.powi(self.step_t as i32));
-        for s in &self.slots {
+        // candle's scalars, as its `affine` casts them.
+        let (b1, c1) = (BETA1 as f32, (1.0 - BETA1) as f32);
+        let (b2, c2) = (BETA2 as f32, (1.0 - BETA2) as f32);
+        let (sm, sv) = (scale_m as f32, scale_v as f32);
+        let (eps, lr) = (EPS as f32, self.lr as f32);
+        for s in &mut self.slots {
             let Some(g) = grads.get(&s.var) else { continue };
-            let next_m = ((s.m.as_tensor() * BETA1)? + (g * (1.0 - BETA1))?)?;
-            let next_v = ((s.v.as_tensor() * BETA2)? + (g.sqr()? * (1.0 - BETA2))?)?;
-            let m_hat = (&next_m * scale_m)?;
-            let v_hat = (&next_v * scale_v)?;
-            // candle multiplies theta by (1 - lr * weight_decay) = 1 first: exact, so left out.
-            let adjusted = (m_hat / (v_hat.sqrt()? + EPS)?)?;
-            let next_theta = (s.var.as_tensor() - (adjusted * self.lr)?)?;
-            s.m.set(&next_m)?;
-            s.v.set(&next_v)?;
-            s.var.set(&next_theta)?;
+            let g = flat_f32(g)?;
+            let mut theta = flat_f32(s.var.as_tensor())?;
+            for (((t, m), v), g) in theta.iter_mut().zip(&mut s.m).zip(&mut s.v).zip(&g) {
+                *m = (*m * b1 + 0.0) + (g * c1 + 0.0);
+                *v = (*v * b2 + 0.0) + ((g * g) * c2 + 0.0);
+                let m_hat = *m * sm + 0.0;
+                let v_hat = *v * sv + 0.0;
+                // candle multiplies theta by (1 - lr * weight_decay) = 1 first: exact, left out.
+                let adjusted = m_hat / (v_hat.sqrt() * 1.0 + eps);
+                *t -= adjusted * lr + 0.0;
+            }
+            let next = Tensor::from_vec(theta, s.var.shape(), s.var.device())?;
+            s.var.set(&next)?;
         }
         Ok(())
     }
 
     /// The moments, in the order of the variables given to [`Adam::new`]: `[m_0, v_0, m_1, ...]`.
-    pub fn moments(&self) -> Vec<Tensor> {
-        self.slots
-            .iter()
-            .flat_map(|s| [s.m.as_tensor().clone(), s.v.as_tensor().clone()])
-            .collect()
+    pub fn moments(&self) -> Result<Vec<Tensor>> {
+        let mut out = Vec::with_capacity(2 * self.slots.len());
+        for s in &self.slots {
+            for x in [&s.m, &s.v] {
+                out.push(Tensor::from_vec(x.clone(), s.var.shape(), s.var.device())?);
+            }
+        }
+        Ok(out)
     }
 
     /// Restores moments written by [`Adam::moments`] and the step count; all or nothing.
@@ -131,9 +155,14 @@ impl Adam {
                 }
             }
         }
-        for (k, s) in self.slots.iter().enumerate() {
-            s.m.set(&moments[2 * k])?;
-            s.v.set(&moments[2 * k + 1])?;
+        let mut read = Vec::with_capacity(moments.len());
+        for t in moments {
+            read.push(flat_f32(t)?);
+        }
+        let mut read = read.into_iter();
+        for s in &mut self.slots {
+            s.m = read.next().expect("two moments a slot, checked above");
+            s.v = read.next().expect("two moments a slot, checked above");
         }
         self.step_t = steps;
         Ok(())

@@ -329,10 +329,20 @@ pub fn backward(
             d_input = Some(da);
             break;
         }
-        for (g, a) in da.iter_mut().zip(&t.outs[k - 1]) {
-            *g = if *a > 0.0 { *g } else { 0.0 };
+        // Into another buffer, both operands loaded first, and the choice as a bit mask: in
+        // place, LLVM turned "keep g or write 0" into a masked store of the zeros
+        // (`vmaskmovps`, slow on AMD's cores: 8 % of a batch-1024 round natively, `perf
+        // annotate`), and a load of g inside the choice into masked loads, or, in the generic
+        // build (SSE2, which has none), a branch per element (30 % of a round). Same values:
+        // g where a > 0, else +0.
+        let mut open = s.take_any(rows * din);
+        for ((o, g), a) in open.iter_mut().zip(&da).zip(&t.outs[k - 1]) {
+            let (g, a) = (g.to_bits(), *a);
+            let keep = if a > 0.0 { u32::MAX } else { 0 };
+            *o = f32::from_bits(g & keep);
         }
-        s.give(std::mem::replace(&mut dz, da));
+        s.give(da);
+        s.give(std::mem::replace(&mut dz, open));
     }
     s.give(dz);
     let grads = want_params.then_some(Grads { w: gw, b: gb });
@@ -356,8 +366,14 @@ pub fn store_grads(
     };
     for k in 0..dims.len() - 1 {
         let (din, dout) = (dims[k], dims[k + 1]);
-        let w: Vec<f32> = grads.iter().flat_map(|g| g.w[k].iter().copied()).collect();
-        let b: Vec<f32> = grads.iter().flat_map(|g| g.b[k].iter().copied()).collect();
+        let (mut w, mut b) = (
+            Vec::with_capacity(n * din * dout),
+            Vec::with_capacity(n * dout),
+        );
+        for g in grads {
+            w.extend_from_slice(&g.w[k]);
+            b.extend_from_slice(&g.b[k]);
+        }
         let wt = Tensor::from_vec(w, (n, din, dout), &Device::Cpu)?;
         let bt = Tensor::from_vec(b, (n, 1, dout), &Device::Cpu)?;
         store.insert(var(format!("{prefix}.l{k}.weight"))?.as_tensor(), wt);

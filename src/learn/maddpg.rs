@@ -59,22 +59,6 @@ impl std::ops::AddAssign for Losses {
     }
 }
 
-/// The norm of the gradients of `vars` in `grads`, per chaser (the first axis of each batched
-/// variable), averaged over chasers.
-fn grad_norm(grads: &candle_core::backprop::GradStore, vars: &[Var]) -> Result<f64> {
-    let n = vars.first().map_or(1, |v| v.dims()[0]);
-    let mut sq = vec![0f64; n];
-    for var in vars {
-        if let Some(g) = grads.get(var.as_tensor()) {
-            let per: Vec<f32> = g.sqr()?.reshape((n, ()))?.sum(1)?.to_vec1()?;
-            for (s, p) in sq.iter_mut().zip(per) {
-                *s += p as f64;
-            }
-        }
-    }
-    Ok(sq.iter().map(|s| s.sqrt()).sum::<f64>() / n as f64)
-}
-
 /// The learners of all chasers: actors, critics, their targets and optimizers.
 pub struct Maddpg {
     cfg: TrainConfig,
@@ -265,8 +249,7 @@ impl Maddpg {
         let critic_loss = (q - y)?.sqr()?.mean_all()?;
         // Each critic has its own parameters: the sum of per-chaser means is N x the mean.
         let mut grads = (&critic_loss * n as f64)?.backward()?;
-        let critic_grad = grad_norm(&grads, &self.critic_vars)?;
-        clip_grad_norm(&mut grads, &self.critic_vars, self.cfg.grad_clip)?;
+        let critic_grad = clip_grad_norm(&mut grads, &self.critic_vars, self.cfg.grad_clip)?;
         self.critic_opt.step(&grads)?;
 
         // 2. Actor, eq. 7: chaser i's action slots take mu_i(o_i), the others stay as sampled.
@@ -286,8 +269,7 @@ impl Maddpg {
         let actor_loss =
             ((q.mean_all()? * -1.0)? + (pre.sqr()?.mean_all()? * self.cfg.actor_reg)?)?;
         let mut grads = (&actor_loss * n as f64)?.backward()?;
-        let actor_grad = grad_norm(&grads, &self.actor_vars)?;
-        clip_grad_norm(&mut grads, &self.actor_vars, self.cfg.grad_clip)?;
+        let actor_grad = clip_grad_norm(&mut grads, &self.actor_vars, self.cfg.grad_clip)?;
         self.actor_opt.step(&grads)?;
 
         // 3. Eq. 9.

@@ -100,27 +100,53 @@ pub fn soft_update(from: &VarMap, to: &VarMap, tau: f64) -> Result<()> {
         let next = if tau >= 1.0 {
             var.as_tensor().copy()?
         } else {
-            ((var.as_tensor() * tau)? + (target.as_tensor() * (1.0 - tau))?)?
+            // One pass for what candle did in three tensor ops, with its roundings: each
+            // tensor times a float is its `affine`, `x * (c as f32) + 0.0`.
+            let (t, keep) = (tau as f32, (1.0 - tau) as f32);
+            let mut theta = flat_f32(target.as_tensor())?;
+            for (y, x) in theta.iter_mut().zip(flat_f32(var.as_tensor())?) {
+                *y = (x * t + 0.0) + (*y * keep + 0.0);
+            }
+            Tensor::from_vec(theta, target.shape(), target.device())?
         };
         target.set(&next)?;
     }
     Ok(())
 }
 
+/// A tensor's elements as f32, row-major (an error in words for another dtype).
+pub fn flat_f32(t: &Tensor) -> Result<Vec<f32>> {
+    if t.dtype() != DType::F32 {
+        return Err(crate::Error::Checkpoint(format!(
+            "expected f32 parameters, found {:?}",
+            t.dtype()
+        )));
+    }
+    Ok(t.flatten_all()?.to_vec1::<f32>()?)
+}
+
 /// Scales each chaser's slice of each gradient down to norm `max_norm` where it is larger
 /// (openai/maddpg's `clip_by_norm` per variable; a batched variable holds every chaser's, so
 /// the norm is taken per leading index). candle has no clipping: this works on the `GradStore`.
+/// Returns the norm of all of a chaser's gradients before clipping, averaged over chasers (the
+/// learners' report), from the same sums of squares.
 pub fn clip_grad_norm(
     grads: &mut candle_core::backprop::GradStore,
     vars: &[Var],
     max_norm: f64,
-) -> Result<()> {
+) -> Result<f64> {
+    let chasers = vars.first().map_or(1, |v| v.dims()[0]);
+    let mut total = vec![0f64; chasers];
     for var in vars {
         let Some(g) = grads.get(var.as_tensor()) else {
             continue;
         };
         let n = g.dim(0)?;
-        let norms = g.sqr()?.reshape((n, ()))?.sum_keepdim(1)?.sqrt()?; // [n, 1]
+        let sq = g.sqr()?.reshape((n, ()))?.sum_keepdim(1)?; // [n, 1]
+        for (t, p) in total.iter_mut().zip(sq.flatten_all()?.to_vec1::<f32>()?) {
+            *t += p as f64;
+        }
+        let norms = sq.sqrt()?;
 
         // min(1, max_norm / norm), with a floor on the norm so that zero stays zero.
         let scale = (norms.clamp(1e-12, f64::INFINITY)?.recip()? * max_norm)?.clamp(0.0, 1.0)?;
@@ -129,7 +155,7 @@ pub fn clip_grad_norm(
         let clipped = g.broadcast_mul(&scale.reshape(shape)?)?;
         grads.insert(var.as_tensor(), clipped);
     }
-    Ok(())
+    Ok(total.iter().map(|s| s.sqrt()).sum::<f64>() / chasers as f64)
 }
 
 /// The variables of `vm` in name order (a stable order for optimizers and checkpoints).

@@ -9,7 +9,7 @@ use candle_core::backprop::GradStore;
 use candle_core::Var;
 use candle_nn::VarMap;
 
-use super::{actor_dims, critic_dims, grad_norm, Losses, Maddpg};
+use super::{actor_dims, critic_dims, Losses, Maddpg};
 use crate::error::Result;
 use crate::learn::adam::Adam;
 use crate::learn::fastmlp::{backward, forward, store_grads, Grads, Layers, Scratch, View};
@@ -69,8 +69,7 @@ fn apply(
     for g in grads {
         s.recycle_grads(g);
     }
-    let norm = grad_norm(&store, vars)?;
-    clip_grad_norm(&mut store, vars, clip)?;
+    let norm = clip_grad_norm(&mut store, vars, clip)?;
     opt.step(&store)?;
     Ok(norm)
 }
@@ -253,7 +252,8 @@ impl Maddpg {
             for r in 0..bs {
                 for k in 0..ACT_DIM {
                     let p = pre[r * ACT_DIM + k];
-                    let th = p.tanh();
+                    // tanh(p), put there above: not computed twice (tanh was 4 % of a round).
+                    let th = joint[sh.slot(r, i, k)];
                     // Through tanh, plus the pre-tanh penalty reg * mean(pre^2) (times N).
                     d_pre[r * ACT_DIM + k] =
                         d_in[sh.slot(r, i, k)] * (1.0 - th * th) + reg * p / bs as f32;

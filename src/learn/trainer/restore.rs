@@ -61,8 +61,8 @@ impl Trainer {
             vars: self.named_vars(),
             moments: opts
                 .iter()
-                .map(|(n, o)| (n.to_string(), o.moments()))
-                .collect(),
+                .map(|(n, o)| Ok((n.to_string(), o.moments()?)))
+                .collect::<Result<_>>()?,
             replay: (replay, self.replay.record_len()),
             prey_replay,
         })

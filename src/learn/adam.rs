@@ -30,9 +30,8 @@
 use candle_core::backprop::GradStore;
 use candle_core::{Tensor, Var};
 
-use crate::learn::nets::flat_f32;
-
 use crate::error::{Error, Result};
+use crate::learn::nets::flat_f32;
 
 /// candle-nn's `ParamsAdamW` defaults (PyTorch's): beta1 0.9, beta2 0.999, eps 1e-8.
 const BETA1: f64 = 0.9;

@@ -26,6 +26,7 @@ use candle_nn::VarMap;
 
 use crate::error::{Error, Result};
 use crate::learn::matmul::{self, Operand};
+use crate::learn::nets::flat_f32;
 
 /// Every layer's weights and biases of `n` chasers' MLPs, as plain f32 (candle's layout:
 /// weight `[n, in, out]` row-major, bias `[n, 1, out]`).
@@ -48,7 +49,7 @@ impl Layers {
             let v = data
                 .get(&name)
                 .ok_or_else(|| Error::Checkpoint(format!("the network lacks {name}")))?;
-            Ok(v.as_tensor().flatten_all()?.to_vec1::<f32>()?)
+            flat_f32(v.as_tensor())
         };
         let mut w = Vec::new();
         let mut b = Vec::new();

@@ -135,7 +135,11 @@ pub fn clip_grad_norm(
     vars: &[Var],
     max_norm: f64,
 ) -> Result<f64> {
-    let chasers = vars.first().map_or(1, |v| v.dims()[0]);
+    // (A variable without a leading axis fails `g.dim(0)` below with an error, as before.)
+    let chasers = vars
+        .first()
+        .and_then(|v| v.dims().first().copied())
+        .unwrap_or(1);
     let mut total = vec![0f64; chasers];
     for var in vars {
         let Some(g) = grads.get(var.as_tensor()) else {

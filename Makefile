@@ -15,7 +15,7 @@ VENV := target/mpe2-venv
 PY := $(VENV)/bin/python
 
 .PHONY: serve test tools tools-rust tools-node pkg dist check-fmt test-rust test-wasm bench-scaling bench-ratios \
-        test-browser tools-chromium tools-cluster test-cluster \
+        test-browser pkg-relaxed tools-chromium tools-cluster test-cluster \
         mpe2-fixtures native bench-env bench-update bench-browser bench-first-chart reference results bench \
         ablations ablations-table map map-paper ladder mpe2-fixtures-commit rliable-fixtures rliable-fixtures-commit
 
@@ -81,6 +81,15 @@ pkg: tools-rust
 dist: tools pkg
 	cd www && npx vite build --logLevel warn
 
+# The opt-in relaxed package (src/learn/matmul.rs): wasm with relaxed SIMD, whose multiply-add
+# the engine fuses where the CPU has FMA (faster; a seed's bits then depend on the machine).
+# For Node (needs --experimental-wasm-relaxed-simd on Node 20) and for the web; its own target
+# folder, so that it never mixes with the default build's.
+RELAXED_ENV := CARGO_TARGET_DIR=target/relaxed RUSTFLAGS="-C target-feature=+simd128,+relaxed-simd"
+pkg-relaxed: tools-rust
+	$(RELAXED_ENV) wasm-pack build --release --target nodejs --out-dir target/pkg-node-relaxed
+	$(RELAXED_ENV) wasm-pack build --release --target web --out-dir target/pkg-web-relaxed
+
 # --- tests ---------------------------------------------------------------------------------
 # The real MPE2 is the oracle: fresh fixtures under target/ (MPE2_CASES) before the Rust tests
 # compare with them, so that a clean checkout stays clean. `make mpe2-fixtures-commit` refreshes
@@ -118,8 +127,10 @@ test-cluster: tools-cluster
 
 test-wasm: tools-rust
 	wasm-pack test --node
+	$(RELAXED_ENV) NODE_ARGS=--experimental-wasm-relaxed-simd wasm-pack test --node -- \
+	  --test matmul --test fastmlp
 
-test-browser: tools-chromium dist
+test-browser: tools-chromium dist pkg-relaxed
 	node --test --test-concurrency=1 tests/browser/
 
 # --- benchmarks ----------------------------------------------------------------------------
@@ -363,7 +374,8 @@ bench: tools-rust native
 
 # The speed goals' ratios from runs interleaved in time (bench/ratios.py): BENCH_CYCLES cycles of
 # native, wasm (Node) and PyTorch back to back at BENCH_RATIO_SCALE, the median ratio per goal.
-# Needs a BENCH_PYTHON that imports torch; with BENCH_CHROMIUM=1 Chromium joins each cycle.
+# Needs a BENCH_PYTHON that imports torch; with BENCH_CHROMIUM=1 Chromium joins each cycle, and
+# with BENCH_RELAXED=1 the opt-in relaxed package (Node, and Chromium with BENCH_CHROMIUM).
 BENCH_CYCLES ?= 7
 BENCH_RATIO_SCALE ?= 0.3
 bench-ratios: tools-rust native
@@ -371,8 +383,9 @@ bench-ratios: tools-rust native
 	@mkdir -p target/bench
 	wasm-pack build --release --target nodejs --out-dir target/pkg-node
 	@if [ -n "$(BENCH_CHROMIUM)" ]; then $(MAKE) --no-print-directory tools-chromium dist; fi
+	@if [ -n "$(BENCH_RELAXED)" ]; then $(MAKE) --no-print-directory pkg-relaxed; fi
 	python3 bench/ratios.py $(BENCH_CYCLES) $(BENCH_RATIO_SCALE) $(NATIVE_BIN) $(BENCH_PYTHON) \
-	  target/bench/ratios.json $(if $(BENCH_CHROMIUM),chromium,)
+	  target/bench/ratios.json $(if $(BENCH_CHROMIUM),chromium,) $(if $(BENCH_RELAXED),relaxed,)
 
 bench-update: native
 	@for b in 1024 256; do RAYON_NUM_THREADS=1 $(NATIVE_BIN) bench --only update --batch $$b --rounds 200; done

@@ -6,10 +6,12 @@ Here each cycle runs the three workloads back to back at a small scale (a few se
 order rotated from cycle to cycle, and takes the ratios within the cycle; the median over the
 cycles is the figure, and the range shows the swing that remains.
 
-    python bench/ratios.py CYCLES SCALE NATIVE_BIN TORCH_PYTHON OUT.json [chromium]
+    python bench/ratios.py CYCLES SCALE NATIVE_BIN TORCH_PYTHON OUT.json [chromium] [relaxed]
 
 With `chromium` each cycle also runs the workload in headless Chromium, in a module worker on
-the page's wasm package (tests/browser/bench-wasm.mjs; `make dist` first).
+the page's wasm package (tests/browser/bench-wasm.mjs; `make dist` first). With `relaxed` each
+cycle also runs the opt-in relaxed package (relaxed multiply-add, `make pkg-relaxed`) under
+Node with V8's relaxed-SIMD flag, and in Chromium too with `chromium`.
 
 Only the standard library: PyTorch runs in TORCH_PYTHON's own process (bench/torch_update.py).
 """
@@ -28,12 +30,22 @@ def run(name, scale, native_bin, torch_python, here):
     """One workload at `scale`: its JSON (update_rounds_per_s, act_us)."""
     out = tempfile.NamedTemporaryFile(suffix=".json", delete=False).name
     env = dict(os.environ, RAYON_NUM_THREADS="1")
+    root = os.path.join(here, "..")
+    node = os.path.join(here, "wasm-node.mjs")
+    tab = os.path.join(root, "tests", "browser", "bench-wasm.mjs")
+    flag = "--experimental-wasm-relaxed-simd"
     cmd = {
         "native": [native_bin, "bench", "--json", "--scale", scale, "--out", out],
-        "wasm": ["node", os.path.join(here, "wasm-node.mjs"), scale, out],
-        "chromium": ["node", os.path.join(here, "..", "tests", "browser", "bench-wasm.mjs"), scale, out],
+        "wasm": ["node", node, scale, out],
+        "chromium": ["node", tab, scale, out],
+        "wasm-relaxed": ["node", flag, node, scale, out],
+        "chromium-relaxed": ["node", tab, scale, out],
         "torch": [torch_python, os.path.join(here, "torch_update.py"), scale, out],
     }[name]
+    if name == "wasm-relaxed":
+        env["BENCH_PKG"] = os.path.join(root, "target", "pkg-node-relaxed")
+    if name == "chromium-relaxed":
+        env["BENCH_PKG"] = os.path.join(root, "target", "pkg-web-relaxed")
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL, env=env)
     with open(out) as f:
         res = json.load(f)
@@ -42,12 +54,15 @@ def run(name, scale, native_bin, torch_python, here):
 
 
 def main():
-    if len(sys.argv) not in (6, 7) or sys.argv[6:] not in ([], ["chromium"]):
-        sys.exit("usage: ratios.py CYCLES SCALE NATIVE_BIN TORCH_PYTHON OUT.json [chromium]")
+    extra = sys.argv[6:]
+    if len(sys.argv) < 6 or len(set(extra)) != len(extra) or not set(extra) <= {"chromium", "relaxed"}:
+        sys.exit("usage: ratios.py CYCLES SCALE NATIVE_BIN TORCH_PYTHON OUT.json [chromium] [relaxed]")
     cycles, scale, native_bin, torch_python, out = sys.argv[1:6]
     here = os.path.dirname(os.path.abspath(__file__))
-    names = ["native", "wasm", "torch"] + sys.argv[6:]
-    wasms = [n for n in names if n in ("wasm", "chromium")]
+    wasms = ["wasm"] + (["chromium"] if "chromium" in extra else [])
+    if "relaxed" in extra:
+        wasms += [n + "-relaxed" for n in wasms]
+    names = ["native", "torch"] + wasms
     rows = []
     for c in range(int(cycles)):
         order = names[c % len(names):] + names[:c % len(names)]
@@ -93,7 +108,8 @@ def main():
     print(f"  native update round at batch 1024: {pct('native_of_peak')} of the measured f32 FMA peak "
           f"({peak['median']:.0f} GFLOP/s, {peak['min']:.0f}-{peak['max']:.0f}); goal 50 %")
     for n in wasms:
-        print(f"  {n}/PyTorch: batch 1024 {fmt(n + '_1024')}, 256 {fmt(n + '_256')}; goal 1.0x, 2.5x")
+        label = n.replace("wasm-relaxed", "wasm (relaxed, Node)")
+        print(f"  {label}/PyTorch: batch 1024 {fmt(n + '_1024')}, 256 {fmt(n + '_256')}; goal 1.0x, 2.5x")
         print(f"  {n} update round: {pct(n + '_of_peak')} of the native FMA peak")
         print(f"  {n} act {s[n + '_act_us']['median']:.2f} us; goal < 3 us")
 

@@ -15,6 +15,7 @@
 //! | `update_gflops` | GFLOP/s the update round reaches at batch 1024 (its matmul FLOPs, [`roofline`](crate::experiments::roofline), times its rate) |
 //! | `matmul_gflops` | `{"forward": .., "weight_gradient": .., "input_gradient": ..}`: GFLOP/s of the build's matrix product alone on a hidden layer's three products at batch 1024 ([`roofline::matmul_gflops`](crate::experiments::roofline::matmul_gflops)) |
 //! | `peak_gflops` | the core's f32 multiply-add peak, measured in the same run by a microbenchmark ([`roofline::fma_peak_gflops`](crate::experiments::roofline::fma_peak_gflops)) |
+//! | `roofline` | one round's GFLOP, its fraction of the peak, the peak's kernel and the build's product kernel (`gemm`, `simd128`, or `simd128-relaxed` in the opt-in relaxed package) |
 //!
 //! The clock is passed in (wasm32 has no `std::time::Instant`); `scale` multiplies every
 //! workload (1.0: a few seconds per part natively).
@@ -280,6 +281,7 @@ pub fn run(clock: &dyn Fn() -> f64, scale: f64) -> Result<Value> {
             "update_gflop_per_round": round_flops / 1e9,
             "fraction_of_peak": update_gflops / peak_gflops.max(1e-9),
             "peak_kernel": crate::experiments::roofline::peak_kernel(),
+            "product_kernel": crate::learn::matmul::kernel_name(),
         },
         "workload": { "env_steps": steps, "act_calls": calls, "episodes": episodes, "scale": scale },
     }))

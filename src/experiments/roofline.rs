@@ -108,7 +108,8 @@ mod x86 {
 }
 
 /// The same in WebAssembly SIMD: `ACC` accumulators of 4 lanes, a multiply and an add each
-/// (SIMD128 has no fused multiply-add), so the peak of what our wasm kernel can do.
+/// (SIMD128 has no fused multiply-add), so the peak of what our wasm kernel can do; in the
+/// relaxed build the relaxed multiply-add, the peak of its kernel.
 #[cfg(target_arch = "wasm32")]
 #[inline(never)]
 fn simd128(iters: usize) -> f32 {
@@ -119,7 +120,14 @@ fn simd128(iters: usize) -> f32 {
     for _ in 0..iters * ACC / 128 {
         for _ in 0..16 {
             for v in acc.iter_mut() {
-                *v = f32x4_add(f32x4_mul(*v, m), a);
+                #[cfg(target_feature = "relaxed-simd")]
+                {
+                    *v = f32x4_relaxed_madd(*v, m, a);
+                }
+                #[cfg(not(target_feature = "relaxed-simd"))]
+                {
+                    *v = f32x4_add(f32x4_mul(*v, m), a);
+                }
             }
         }
         acc = std::hint::black_box(acc);
@@ -131,10 +139,11 @@ fn simd128(iters: usize) -> f32 {
         + f32x4_extract_lane::<3>(s)
 }
 
-/// Which kernel [`fma_peak_gflops`] ran: `avx512`, `avx2-fma`, `simd128` or `portable`.
+/// Which kernel [`fma_peak_gflops`] ran: `avx512`, `avx2-fma`, `simd128`, `simd128-relaxed`
+/// or `portable`.
 pub fn peak_kernel() -> &'static str {
     if cfg!(target_arch = "wasm32") {
-        return "simd128";
+        return crate::learn::matmul::kernel_name();
     }
     #[cfg(target_arch = "x86_64")]
     {
@@ -159,7 +168,7 @@ fn kernel(iters: usize) -> (f64, f32) {
         // SAFETY: as above.
         "avx2-fma" => ((iters * ACC * 8 * 2) as f64, unsafe { x86::avx2(iters) }),
         #[cfg(target_arch = "wasm32")]
-        "simd128" => ((iters * ACC * 4 * 2) as f64, simd128(iters)),
+        "simd128" | "simd128-relaxed" => ((iters * ACC * 4 * 2) as f64, simd128(iters)),
         _ => ((iters * ACC * 16 * 2) as f64, portable(iters)),
     }
 }

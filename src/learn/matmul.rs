@@ -11,6 +11,12 @@
 //! and every committed native run was made with it. Its blocks of the inner index are fixed
 //! here ([`GEMM_KC`]), so that they do not follow the machine's cache.
 //!
+//! **The relaxed build** (opt-in, `make pkg-relaxed`: wasm with `+relaxed-simd`) runs the same
+//! kernel with WebAssembly's relaxed multiply-add, which V8 fuses on a CPU with FMA: about 1.5x
+//! the update round at batch 1024 (docs/BENCHMARKS.md), but rounded once per step where the CPU
+//! fuses and twice where it does not, so a seed's run depends on the machine. The default
+//! package, the page's, keeps the ordered product.
+//!
 //! ```
 //! use maddpg_e::matmul::{ordered, Operand};
 //! // [1 2; 3 4] [5; 6] = [17; 39]
@@ -68,10 +74,26 @@ pub fn product(
 ) {
     check((m, n, k), dst, &a, &b);
     if cfg!(target_arch = "wasm32") {
-        ordered((m, n, k), dst, a, b, pack);
+        kernel::<RELAXED>((m, n, k), dst, a, b, pack);
         return;
     }
     gemm_product((m, n, k), dst, a, b);
+}
+
+/// Whether this is the relaxed build (wasm with the `relaxed-simd` target feature, `make
+/// pkg-relaxed`): its [`product`] uses WebAssembly's relaxed multiply-add, fused where the CPU
+/// has FMA, so its runs are not the same bits on every machine (nor those of the default wasm
+/// build). [`ordered`] keeps its definition in every build.
+pub const RELAXED: bool = cfg!(target_feature = "relaxed-simd");
+
+/// The build's product kernel by name: `gemm` natively, `simd128` in wasm, `simd128-relaxed`
+/// in the relaxed build (`bench --json` reports it).
+pub fn kernel_name() -> &'static str {
+    match (cfg!(target_arch = "wasm32"), RELAXED) {
+        (false, _) => "gemm",
+        (true, false) => "simd128",
+        (true, true) => "simd128-relaxed",
+    }
 }
 
 /// B itself if its rows are contiguous, else a copy in `pack` that is (B = W^T in a backward
@@ -157,6 +179,18 @@ pub fn ordered(
     pack: &mut Vec<f32>,
 ) {
     check((m, n, k), dst, &a, &b);
+    kernel::<false>((m, n, k), dst, a, b, pack);
+}
+
+/// [`ordered`] without the checks, or with `RELAXED` (the relaxed build) the same blocks and
+/// order with the relaxed multiply-add.
+fn kernel<const RELAXED: bool>(
+    (m, n, k): (usize, usize, usize),
+    dst: &mut [f32],
+    a: Operand,
+    b: Operand,
+    pack: &mut Vec<f32>,
+) {
     if m == 0 || n == 0 {
         return;
     }
@@ -171,7 +205,7 @@ pub fn ordered(
         let mut t = std::mem::take(pack);
         t.clear();
         t.resize(n * m, 0.0);
-        ordered((n, m, k), &mut t, b.t(), a.t(), &mut Vec::new());
+        kernel::<RELAXED>((n, m, k), &mut t, b.t(), a.t(), &mut Vec::new());
         for i in 0..m {
             for j in 0..n {
                 dst[i * n + j] = t[j * m + i];
@@ -198,7 +232,7 @@ pub fn ordered(
                 data: &b.data[p0 * b.rs..],
                 ..b
             };
-            simd128::product((m, n, p1 - p0), dst, a_p, b_p, p0 > 0);
+            simd128::product::<RELAXED>((m, n, p1 - p0), dst, a_p, b_p, p0 > 0);
             p0 = p1;
         }
     }

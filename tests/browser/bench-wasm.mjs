@@ -1,7 +1,8 @@
 // The training benchmark of `make bench` (src/experiments/bench.rs: env steps, update rounds at
 // batch 1024 and 256, one action, one `browser` episode) in headless Chromium, in a module
 // worker as the page trains: the same wasm package the page loads (`pkg/`, built by `make
-// dist`), served from loopback. Not a test. Usage: node tests/browser/bench-wasm.mjs [scale] [out.json]
+// dist`), or the one in BENCH_PKG (the relaxed package, target/pkg-web-relaxed), served from
+// loopback. Not a test. Usage: node tests/browser/bench-wasm.mjs [scale] [out.json]
 import fs from 'node:fs';
 import http from 'node:http';
 import path from 'node:path';
@@ -9,9 +10,9 @@ import { fileURLToPath } from 'node:url';
 import { browser } from './harness.mjs';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
-const PKG = path.resolve(here, '../../pkg');
+const PKG = process.env.BENCH_PKG ? path.resolve(process.env.BENCH_PKG) : path.resolve(here, '../../pkg');
 const scale = Number(process.argv[2] || 1);
-if (!fs.existsSync(path.join(PKG, 'maddpg_e.js'))) throw new Error('pkg/ is missing: run make dist first');
+if (!fs.existsSync(path.join(PKG, 'maddpg_e.js'))) throw new Error(`${PKG} has no maddpg_e.js: run make dist (or make pkg-relaxed) first`);
 const TYPES = { '.js': 'text/javascript', '.wasm': 'application/wasm' };
 const WORKER = `import init, { bench_json } from '/maddpg_e.js';
 onmessage = async (e) => { await init(); postMessage(bench_json(e.data)); };`;

@@ -1,5 +1,8 @@
 //! The wasm kernel of the ordered product ([`super::ordered`]): WebAssembly SIMD (128 bits,
-//! four lanes, no fused multiply-add), register blocks of 4 rows x 8 columns.
+//! four lanes, no fused multiply-add), register blocks of 4 rows x 8 columns. With `RELAXED`
+//! (only in a build with the `relaxed-simd` target feature, the opt-in relaxed package) the same
+//! blocks use the relaxed multiply-add, which the engine fuses where the CPU has FMA: the same
+//! order of the products, but rounded once or twice per step depending on the machine.
 
 use super::Operand;
 use core::arch::wasm32::*;
@@ -7,6 +10,17 @@ use core::arch::wasm32::*;
 /// Rows of A a block: with two vectors of B a step, 4 x 2 accumulators, 2 loads of B and
 /// one broadcast hold 11 of the 16 vector registers V8 has on x86-64.
 const MR: usize = 4;
+
+/// `s + x y`: the multiply and the add each rounded, or with `RELAXED` WebAssembly's relaxed
+/// multiply-add (fused on a CPU with FMA, as V8 lowers it there, else the same two roundings).
+#[inline(always)]
+fn madd<const RELAXED: bool>(x: v128, y: v128, s: v128) -> v128 {
+    #[cfg(target_feature = "relaxed-simd")]
+    if RELAXED {
+        return f32x4_relaxed_madd(x, y, s);
+    }
+    f32x4_add(s, f32x4_mul(x, y))
+}
 
 /// What every part of one product shares: dst's width, the inner index's length, the operands
 /// and whether dst's values are carried on.
@@ -22,7 +36,7 @@ struct Job<'a> {
 /// `dst = A B` with B's rows contiguous (`b.cs == 1`); with `carry`, `dst += A B`, each
 /// output's sum going on from the value in dst.
 #[inline(never)]
-pub fn product(
+pub fn product<const RELAXED: bool>(
     (m, n, k): (usize, usize, usize),
     dst: &mut [f32],
     a: Operand,
@@ -36,36 +50,36 @@ pub fn product(
         // Too narrow for vectors along a row (the output layers' forward pass): vectors
         // down the columns instead, eight rows at a time.
         while i + 8 <= m {
-            narrow::<2>(job, i, dst);
+            narrow::<2, RELAXED>(job, i, dst);
             i += 8;
         }
         if i + 4 <= m {
-            narrow::<1>(job, i, dst);
+            narrow::<1, RELAXED>(job, i, dst);
             i += 4;
         }
     }
     while i < m {
         let rows = (m - i).min(MR);
         match rows {
-            4 => band::<4>(job, i, dst),
-            3 => band::<3>(job, i, dst),
-            2 => band::<2>(job, i, dst),
-            _ => band::<1>(job, i, dst),
+            4 => band::<4, RELAXED>(job, i, dst),
+            3 => band::<3, RELAXED>(job, i, dst),
+            2 => band::<2, RELAXED>(job, i, dst),
+            _ => band::<1, RELAXED>(job, i, dst),
         }
         i += rows;
     }
 }
 
 /// Rows `i..i + R` of dst: eight columns a block, then four, then one at a time.
-fn band<const R: usize>(job: Job, i: usize, dst: &mut [f32]) {
+fn band<const R: usize, const RELAXED: bool>(job: Job, i: usize, dst: &mut [f32]) {
     let n = job.n;
     let mut j = 0;
     while j + 8 <= n {
-        block::<R, 2>(job, i, j, dst);
+        block::<R, 2, RELAXED>(job, i, j, dst);
         j += 8;
     }
     if j + 4 <= n {
-        block::<R, 1>(job, i, j, dst);
+        block::<R, 1, RELAXED>(job, i, j, dst);
         j += 4;
     }
     for jj in j..n {
@@ -75,7 +89,7 @@ fn band<const R: usize>(job: Job, i: usize, dst: &mut [f32]) {
 
 /// Rows `i..i + 4V` of a dst of at most 3 columns: lane l of vector v holds row
 /// i + 4v + l, gathered from A's column p; a lane adds its products in the order of p.
-fn narrow<const V: usize>(job: Job, i: usize, dst: &mut [f32]) {
+fn narrow<const V: usize, const RELAXED: bool>(job: Job, i: usize, dst: &mut [f32]) {
     let Job { n, k, a, b, carry } = job;
     assert!(n < 4 && (i + 4 * V) * n <= dst.len());
     let mut acc = [[f32x4_splat(0.0); V]; 3];
@@ -111,7 +125,7 @@ fn narrow<const V: usize>(job: Job, i: usize, dst: &mut [f32]) {
             // SAFETY: (p, j) lies inside B.
             let bv = f32x4_splat(unsafe { *bp.add(j) });
             for (s, x) in col.iter_mut().zip(&av) {
-                *s = f32x4_add(*s, f32x4_mul(*x, bv));
+                *s = madd::<RELAXED>(*x, bv, *s);
             }
         }
         bp = bp.wrapping_add(b.rs);
@@ -147,7 +161,12 @@ fn column<const R: usize>(job: Job, i: usize, j: usize, dst: &mut [f32]) {
 /// Rows `i..i + R`, columns `j..j + 4V` of dst, accumulated over the whole inner index in
 /// registers: a lane adds its products in the order of p, as [`super::plain`] does.
 #[inline(always)]
-fn block<const R: usize, const V: usize>(job: Job, i: usize, j: usize, dst: &mut [f32]) {
+fn block<const R: usize, const V: usize, const RELAXED: bool>(
+    job: Job,
+    i: usize,
+    j: usize,
+    dst: &mut [f32],
+) {
     let Job { n, k, a, b, carry } = job;
     // The bounds were checked once for the whole product (`super::check`); within it
     // every index below is in range.
@@ -180,7 +199,7 @@ fn block<const R: usize, const V: usize>(job: Job, i: usize, j: usize, dst: &mut
             // SAFETY: (i + r, p) lies inside A.
             let av = f32x4_splat(unsafe { **x });
             for (s, y) in row.iter_mut().zip(&bv) {
-                *s = f32x4_add(*s, f32x4_mul(av, *y));
+                *s = madd::<RELAXED>(av, *y, *s);
             }
             *x = x.wrapping_add(a.cs);
         }

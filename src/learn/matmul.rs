@@ -107,8 +107,15 @@ fn contiguous_rows<'a>(
     if b.cs == 1 {
         return b;
     }
+    // Row by row into a buffer of the final size: an `extend` over a flat_map pushed one
+    // element at a time, 4-11 % of a batch-256 round in wasm (`node --cpu-prof`).
     pack.clear();
-    pack.extend((0..k).flat_map(|p| (0..n).map(move |j| b.at(p, j))));
+    pack.resize(k * n, 0.0);
+    for (p, row) in pack.chunks_exact_mut(n.max(1)).enumerate() {
+        for (j, x) in row.iter_mut().enumerate() {
+            *x = b.at(p, j);
+        }
+    }
     Operand::rows(pack, n)
 }
 

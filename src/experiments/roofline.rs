@@ -107,12 +107,13 @@ mod x86 {
     }
 }
 
-/// The same in WebAssembly SIMD: `ACC` accumulators of 4 lanes, a multiply and an add each
-/// (SIMD128 has no fused multiply-add), so the peak of what our wasm kernel can do; in the
-/// relaxed build the relaxed multiply-add, the peak of its kernel.
+/// The same in WebAssembly SIMD: `ACC` accumulators of 4 lanes, each step the wasm kernel's own
+/// multiply-add (`matmul::simd128::madd`: a multiply and an add, SIMD128 having no fused one;
+/// in the relaxed build the relaxed multiply-add), so the peak of what that kernel can do.
 #[cfg(target_arch = "wasm32")]
 #[inline(never)]
 fn simd128(iters: usize) -> f32 {
+    use crate::learn::matmul::{simd128::madd, RELAXED};
     use core::arch::wasm32::*;
     let (m, a) = (f32x4_splat(0.999_999), f32x4_splat(1e-7));
     let mut acc = [f32x4_splat(1.0); 8];
@@ -120,14 +121,7 @@ fn simd128(iters: usize) -> f32 {
     for _ in 0..iters * ACC / 128 {
         for _ in 0..16 {
             for v in acc.iter_mut() {
-                #[cfg(target_feature = "relaxed-simd")]
-                {
-                    *v = f32x4_relaxed_madd(*v, m, a);
-                }
-                #[cfg(not(target_feature = "relaxed-simd"))]
-                {
-                    *v = f32x4_add(f32x4_mul(*v, m), a);
-                }
+                *v = madd::<{ RELAXED }>(*v, m, a);
             }
         }
         acc = std::hint::black_box(acc);

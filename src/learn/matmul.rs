@@ -12,8 +12,8 @@
 //! here ([`GEMM_KC`]), so that they do not follow the machine's cache.
 //!
 //! **The relaxed build** (opt-in, `make pkg-relaxed`: wasm with `+relaxed-simd`) runs the same
-//! kernel with WebAssembly's relaxed multiply-add, which V8 fuses on a CPU with FMA: about 1.5x
-//! the update round at batch 1024 (docs/BENCHMARKS.md), but rounded once per step where the CPU
+//! kernel with WebAssembly's relaxed multiply-add, which V8 fuses on a CPU with FMA: 1.1-1.35x
+//! the default package's update round (docs/BENCHMARKS.md), but rounded once per step where the CPU
 //! fuses and twice where it does not, so a seed's run depends on the machine. The default
 //! package, the page's, keeps the ordered product.
 //!
@@ -264,4 +264,4 @@ pub fn plain((m, n, k): (usize, usize, usize), dst: &mut [f32], a: Operand, b: O
 }
 
 #[cfg(target_arch = "wasm32")]
-mod simd128;
+pub(crate) mod simd128;

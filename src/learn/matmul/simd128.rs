@@ -13,8 +13,9 @@ const MR: usize = 4;
 
 /// `s + x y`: the multiply and the add each rounded, or with `RELAXED` WebAssembly's relaxed
 /// multiply-add (fused on a CPU with FMA, as V8 lowers it there, else the same two roundings).
+/// The peak microbenchmark (`experiments::roofline`) times this same step.
 #[inline(always)]
-fn madd<const RELAXED: bool>(x: v128, y: v128, s: v128) -> v128 {
+pub(crate) fn madd<const RELAXED: bool>(x: v128, y: v128, s: v128) -> v128 {
     #[cfg(target_feature = "relaxed-simd")]
     if RELAXED {
         return f32x4_relaxed_madd(x, y, s);

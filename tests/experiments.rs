@@ -714,18 +714,20 @@ fn bench_writes_every_key_as_json() {
 /// multiply-adds.
 #[test]
 fn the_update_rounds_flops_by_hand() {
+    // The forward passes.
     let actor_fwd = 18 * 64 + 64 * 64 + 64 * 2; // 5,376
     let critic_fwd = 60 * 64 + 64 * 64 + 64; // 8,000
                                              // The critic's backward for its weights: dW of all three layers, dA of the upper two.
     let critic_bwd_w = critic_fwd + (64 + 64 * 64); // 12,160
-                                                    // The critic's backward for its input only: dA of all three layers.
-    let critic_bwd_in = 64 + 64 * 64 + 64 * 60; // 8,000
-                                                // The actor's backward for its weights: dW of all three, dA of the upper two.
+                                                    // The critic's backward for its input only: dA of the upper two layers, and of the input
+                                                    // layer the actor's own two action columns.
+    let critic_bwd_in = 64 + 64 * 64 + 64 * 2; // 4,288
+                                               // The actor's backward for its weights: dW of all three, dA of the upper two.
     let actor_bwd_w = actor_fwd + (64 * 2 + 64 * 64); // 9,600
     let critic_step = actor_fwd /* target actor */ + critic_fwd /* target critic */
         + critic_fwd + critic_bwd_w;
     let actor_step = actor_fwd + critic_fwd + critic_bwd_in + actor_bwd_w;
-    assert_eq!(critic_step + actor_step, 64_512);
+    assert_eq!(critic_step + actor_step, 60_800);
     for batch in [256usize, 1024] {
         let by_hand = 2.0 * ((critic_step + actor_step) * 3 * batch) as f64;
         let f = maddpg_e::experiments::roofline::update_round_flops(

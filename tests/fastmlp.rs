@@ -70,7 +70,7 @@ fn forward_and_gradients_equal_candles_on_a_random_network() {
             &t,
             &c[i * rows * 3..(i + 1) * rows * 3],
             true,
-            true,
+            Some(0..7),
             &mut Scratch::default(),
         );
         let g = g.unwrap();
@@ -86,13 +86,32 @@ fn forward_and_gradients_equal_candles_on_a_random_network() {
                 }
             }
         }
+        let d_in = d_in.unwrap();
         let want_in = flat(grads.get(xv.as_tensor()).unwrap());
-        for (a, b) in d_in
-            .unwrap()
-            .iter()
-            .zip(&want_in[i * rows * 7..(i + 1) * rows * 7])
-        {
+        for (a, b) in d_in.iter().zip(&want_in[i * rows * 7..(i + 1) * rows * 7]) {
             close(*a as f64, *b as f64, 1e-5, "input gradient");
+        }
+        // Some columns of the input gradient are those columns of the whole one, bit for bit.
+        let ones = &c[i * rows * 3..(i + 1) * rows * 3];
+        let (_, part) = backward(
+            &layers,
+            view,
+            &t,
+            ones,
+            false,
+            Some(2..5),
+            &mut Scratch::default(),
+        );
+        let part = part.unwrap();
+        assert_eq!(part.len(), rows * 3);
+        for r in 0..rows {
+            for j in 0..3 {
+                assert_eq!(
+                    part[r * 3 + j].to_bits(),
+                    d_in[r * 7 + 2 + j].to_bits(),
+                    "row {r}"
+                );
+            }
         }
     }
 }

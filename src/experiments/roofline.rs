@@ -9,19 +9,21 @@
 //!   forward, the critic forward and its backward for the weights (dW every layer, dA every
 //!   layer but the input's);
 //! - actor step: the actor forward, the critic forward at its action, the critic backward for its
-//!   input only (dA every layer), and the actor backward for the weights.
+//!   input only (dA of the upper layers, and of the input layer only the actor's own two action
+//!   columns), and the actor backward for the weights.
 //!
 //! ```
 //! use maddpg_e::experiments::roofline::update_round_flops;
 //! use maddpg_e::world::Team;
-//! // Three chasers, hidden 64, batch 1024: 64,512 multiply-adds per chaser and row (the test
-//! // in tests/experiments.rs counts them by hand), 0.396 GFLOP.
+//! // Three chasers, hidden 64, batch 1024: 60,800 multiply-adds per chaser and row (the test
+//! // in tests/experiments.rs counts them by hand), 0.374 GFLOP.
 //! let f = update_round_flops(Team::default(), 64, 1024);
-//! assert_eq!(f, 2.0 * 64_512.0 * 3.0 * 1024.0);
+//! assert_eq!(f, 2.0 * 60_800.0 * 3.0 * 1024.0);
 //! ```
 
 use crate::env::world::Team;
 use crate::learn::maddpg::{actor_dims, critic_dims};
+use crate::learn::replay::ACT_DIM;
 
 /// Multiply-adds of a forward pass per row.
 fn fwd(d: &[usize]) -> usize {
@@ -29,18 +31,18 @@ fn fwd(d: &[usize]) -> usize {
 }
 
 /// Multiply-adds of a backward pass per row: dW of every layer if `params`, dA of every layer
-/// but the first, and the first's if `input`.
-fn bwd(d: &[usize], params: bool, input: bool) -> usize {
+/// but the first, and `input_cols` columns of the first's.
+fn bwd(d: &[usize], params: bool, input_cols: usize) -> usize {
     let da_inner: usize = d.windows(2).skip(1).map(|w| w[0] * w[1]).sum();
-    let first = d[0] * d[1];
-    usize::from(params) * fwd(d) + da_inner + usize::from(input) * first
+    usize::from(params) * fwd(d) + da_inner + input_cols * d[1]
 }
 
 /// FLOPs (2 per multiply-add) of one update round of `team`'s chasers at `batch`.
 pub fn update_round_flops(team: Team, hidden: usize, batch: usize) -> f64 {
     let (a, c) = (actor_dims(team, hidden), critic_dims(team, hidden));
-    let critic_step = fwd(&a) + fwd(&c) + fwd(&c) + bwd(&c, true, false);
-    let actor_step = fwd(&a) + fwd(&c) + bwd(&c, false, true) + bwd(&a, true, false);
+    let critic_step = fwd(&a) + fwd(&c) + fwd(&c) + bwd(&c, true, 0);
+    // dQ_i/da_i: the critic's input gradient in chaser i's own action columns only.
+    let actor_step = fwd(&a) + fwd(&c) + bwd(&c, false, ACT_DIM) + bwd(&a, true, 0);
     2.0 * ((critic_step + actor_step) * team.chasers * batch) as f64
 }
 

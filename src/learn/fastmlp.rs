@@ -20,6 +20,8 @@
 //! assert_eq!(trace.output(), &[1.5, -0.5]);
 //! ```
 
+use std::ops::Range;
+
 use candle_core::backprop::GradStore;
 use candle_core::{Device, Tensor};
 use candle_nn::VarMap;
@@ -272,14 +274,17 @@ pub fn forward(l: &Layers, chaser: usize, x: View, rows: usize, s: &mut Scratch)
 }
 
 /// The backward pass from `d_out` (the loss's gradient by the output, `rows x dims.last()`):
-/// the parameters' gradients, and, if `want_input`, the gradient by the input (`rows x dims[0]`).
+/// the parameters' gradients, and, with `input_cols`, the gradient by those columns of the
+/// input (`rows x input_cols.len()`, row-major; `0..dims[0]` for all of it). Each entry is the
+/// same sum in the same order whichever columns are asked for: an actor's step needs only its
+/// own two action columns of its critic's 60 (6 % of a round's products).
 pub fn backward(
     l: &Layers,
     x: View,
     t: &Trace,
     d_out: &[f32],
     want_params: bool,
-    want_input: bool,
+    input_cols: Option<Range<usize>>,
     s: &mut Scratch,
 ) -> (Option<Grads>, Option<Vec<f32>>) {
     let rows = t.rows;
@@ -314,7 +319,20 @@ pub fn backward(
             gw[k] = w;
             gb[k] = b;
         }
-        if k == 0 && !want_input {
+        if k == 0 {
+            if let Some(cols) = input_cols.clone() {
+                // dX[:, cols] = dZ (W[cols, :])^T: the rows of W of those input columns.
+                let w = &l.weight(k, t.chaser)[cols.start * dout..cols.end * dout];
+                let mut dx = s.take_any(rows * cols.len());
+                matmul::product(
+                    (rows, cols.len(), dout),
+                    &mut dx,
+                    Operand::rows(&dz, dout),
+                    Operand::rows(w, dout).t(),
+                    &mut s.pack,
+                );
+                d_input = Some(dx);
+            }
             break;
         }
         // dA = dZ W^T, then through the previous layer's ReLU (its output is > 0 where open).
@@ -326,10 +344,6 @@ pub fn backward(
             Operand::rows(l.weight(k, t.chaser), dout).t(),
             &mut s.pack,
         );
-        if k == 0 {
-            d_input = Some(da);
-            break;
-        }
         // Into another buffer, both operands loaded first, and the choice as a bit mask: in
         // place, LLVM turned "keep g or write 0" into a masked store of the zeros
         // (`vmaskmovps`, slow on AMD's cores: 8 % of a batch-1024 round natively, `perf

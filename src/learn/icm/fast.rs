@@ -140,7 +140,7 @@ impl Icm {
                 &z,
                 &d_z,
                 true,
-                true,
+                Some(0..2 * f),
                 &mut s,
             );
             let (g_fwd, d_fwd_in) = backward(
@@ -149,7 +149,7 @@ impl Icm {
                 &pred,
                 &d_pred,
                 true,
-                true,
+                Some(0..f + ACT_DIM),
                 &mut s,
             );
             let (d_inv_in, d_fwd_in) = (d_inv_in.expect("asked"), d_fwd_in.expect("asked"));
@@ -161,8 +161,8 @@ impl Icm {
                     d_next[r * f + c] = d_inv_in[r * 2 * f + f + c] - d_pred[r * f + c];
                 }
             }
-            let (g_enc, _) = backward(&encoder, o, &phi, &d_phi, true, false, &mut s);
-            let (g_enc_next, _) = backward(&encoder, n, &phi_next, &d_next, true, false, &mut s);
+            let (g_enc, _) = backward(&encoder, o, &phi, &d_phi, true, None, &mut s);
+            let (g_enc_next, _) = backward(&encoder, n, &phi_next, &d_next, true, None, &mut s);
             let mut g_enc = g_enc.expect("asked");
             add_grads(&mut g_enc, &g_enc_next.expect("asked"));
             grads[0].push(g_enc);

@@ -199,7 +199,7 @@ impl Maddpg {
                 *d = 2.0 * e / bs as f32;
             }
             loss += sq / bs as f64;
-            let (g, _) = backward(&critic, rows(cur_in, ci), &q, &d_q, true, false, s);
+            let (g, _) = backward(&critic, rows(cur_in, ci), &q, &d_q, true, None, s);
             s.recycle(q);
             s.give(d_q);
             grads.push(g.expect("parameter gradients were asked for"));
@@ -245,7 +245,9 @@ impl Maddpg {
             q_mu_sum += q.output().iter().map(|&v| v as f64).sum::<f64>();
             let mut d_q = s.take_any(bs);
             d_q.fill(-1.0 / bs as f32);
-            let (_, d_in) = backward(&critic, rows(&joint, ci), &q, &d_q, false, true, s);
+            // dQ/da_i only: chaser i's two action columns of the critic's input.
+            let own = sh.slot(0, i, 0)..sh.slot(0, i, ACT_DIM);
+            let (_, d_in) = backward(&critic, rows(&joint, ci), &q, &d_q, false, Some(own), s);
             let d_in = d_in.expect("the input gradient was asked for");
             s.give(d_q);
             let mut d_pre = s.take_any(bs * ACT_DIM); // every entry set below
@@ -256,7 +258,7 @@ impl Maddpg {
                     let th = joint[sh.slot(r, i, k)];
                     // Through tanh, plus the pre-tanh penalty reg * mean(pre^2) (times N).
                     d_pre[r * ACT_DIM + k] =
-                        d_in[sh.slot(r, i, k)] * (1.0 - th * th) + reg * p / bs as f32;
+                        d_in[r * ACT_DIM + k] * (1.0 - th * th) + reg * p / bs as f32;
                     pre_sq += (p * p) as f64;
                     joint[sh.slot(r, i, k)] = cur_in[sh.slot(r, i, k)];
                 }
@@ -266,7 +268,7 @@ impl Maddpg {
             imitation.pull(&critic, (b, sh, i), cur_in, &mut joint, pulled, s);
             s.recycle(q);
             let obs = obs_of(&b.obs, i, n, od);
-            let (g, _) = backward(&actor, obs, &a, &d_pre, true, false, s);
+            let (g, _) = backward(&actor, obs, &a, &d_pre, true, None, s);
             grads.push(g.expect("parameter gradients were asked for"));
             s.recycle(a);
             s.give(d_in);

@@ -91,7 +91,10 @@ fn forward_and_gradients_equal_candles_on_a_random_network() {
         for (a, b) in d_in.iter().zip(&want_in[i * rows * 7..(i + 1) * rows * 7]) {
             close(*a as f64, *b as f64, 1e-5, "input gradient");
         }
-        // Some columns of the input gradient are those columns of the whole one, bit for bit.
+        // Some columns of the input gradient are those columns of the whole one, bit for bit;
+        // in the relaxed build to rounding only: a column can be a fused lane in one product
+        // and an unfused scalar tail in the other (column 4 here: the narrow path for three
+        // columns, the tail after a block of four for seven).
         let ones = &c[i * rows * 3..(i + 1) * rows * 3];
         let (_, part) = backward(
             &layers,
@@ -106,11 +109,12 @@ fn forward_and_gradients_equal_candles_on_a_random_network() {
         assert_eq!(part.len(), rows * 3);
         for r in 0..rows {
             for j in 0..3 {
-                assert_eq!(
-                    part[r * 3 + j].to_bits(),
-                    d_in[r * 7 + 2 + j].to_bits(),
-                    "row {r}"
-                );
+                let (a, b) = (part[r * 3 + j], d_in[r * 7 + 2 + j]);
+                if maddpg_e::matmul::RELAXED {
+                    close(a as f64, b as f64, 1e-6, "some input columns");
+                } else {
+                    assert_eq!(a.to_bits(), b.to_bits(), "row {r}");
+                }
             }
         }
     }

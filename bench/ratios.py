@@ -77,6 +77,8 @@ def main():
             # the native run measured on this core in this cycle.
             row[f"{n}_of_peak"] = res[n]["update_gflops"] / res["native"]["peak_gflops"]
         row["native_peak_gflops"] = res["native"]["peak_gflops"]
+        # Which native build ran (`gemm`, or `gemm-avx512` for NATIVE_FEATURES=avx512).
+        row["native_kernel"] = res["native"]["roofline"]["product_kernel"]
         for b in BATCHES:
             row[f"torch_{b}"] = t[b]
             row[f"native_rounds_{b}"] = res["native"]["update_rounds_per_s"][b]
@@ -87,7 +89,7 @@ def main():
             for n in ["native"] + wasms
         ]
         print(f"cycle {c + 1} ({' '.join(order)}): " + " | ".join(parts), flush=True)
-    keys = [k for k in rows[0] if k not in ("cycle", "order")]
+    keys = [k for k in rows[0] if k not in ("cycle", "order", "native_kernel")]
     summary = {
         k: {
             "median": statistics.median(r[k] for r in rows),
@@ -104,6 +106,8 @@ def main():
     print(f"median over {cycles} cycles (range):")
     pct = lambda k: f"{100 * s[k]['median']:.0f} % ({100 * s[k]['min']:.0f}-{100 * s[k]['max']:.0f})"
     peak = s["native_peak_gflops"]
+    kernels = sorted({r["native_kernel"] for r in rows})
+    print(f"  native build's product kernel: {', '.join(kernels)}")
     print(f"  native/PyTorch: batch 1024 {fmt('native_1024')}, 256 {fmt('native_256')}; goal 3x at both")
     print(f"  native update round at batch 1024: {pct('native_of_peak')} of the measured f32 FMA peak "
           f"({peak['median']:.0f} GFLOP/s, {peak['min']:.0f}-{peak['max']:.0f}); goal 50 %")

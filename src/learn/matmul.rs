@@ -11,6 +11,12 @@
 //! and every committed native run was made with it. Its blocks of the inner index are fixed
 //! here ([`GEMM_KC`]), so that they do not follow the machine's cache.
 //!
+//! **The AVX-512 build** (opt-in, native only: `--features avx512`, `make native
+//! NATIVE_FEATURES=avx512`) lets `gemm` choose its AVX-512 kernels on a CPU that has them:
+//! 1.4-1.6x the update round on an AVX-512 core (docs/BENCHMARKS.md), but their sums are not the
+//! AVX2 kernels' to the bit, so a seed's run then differs between machines with and without
+//! AVX-512 (a committed run does not replay in it). The default native build never uses them.
+//!
 //! **The relaxed build** (opt-in, `make pkg-relaxed`: wasm with `+relaxed-simd`) runs the same
 //! kernel with WebAssembly's relaxed multiply-add, which V8 fuses on a CPU with FMA: 1.1-1.35x
 //! the default package's update round (docs/BENCHMARKS.md), but rounded once per step where the CPU
@@ -86,9 +92,14 @@ pub fn product(
 /// build). [`ordered`] keeps its definition in every build.
 pub const RELAXED: bool = cfg!(target_feature = "relaxed-simd");
 
-/// The build's product kernel by name: `gemm` natively, `simd128` in wasm, `simd128-relaxed`
-/// in the relaxed build (`bench --json` reports it).
+/// The build's product kernel by name: `gemm` natively (`gemm-avx512` in the AVX-512 build on
+/// a CPU with AVX-512F), `simd128` in wasm, `simd128-relaxed` in the relaxed build (`bench
+/// --json` reports it).
 pub fn kernel_name() -> &'static str {
+    #[cfg(all(feature = "avx512", target_arch = "x86_64"))]
+    if std::is_x86_feature_detected!("avx512f") {
+        return "gemm-avx512";
+    }
     match (cfg!(target_arch = "wasm32"), RELAXED) {
         (false, _) => "gemm",
         (true, false) => "simd128",

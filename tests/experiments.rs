@@ -714,16 +714,17 @@ fn bench_writes_every_key_as_json() {
 /// multiply-adds.
 #[test]
 fn the_update_rounds_flops_by_hand() {
-    // The forward passes.
-    let actor_fwd = 18 * 64 + 64 * 64 + 64 * 2; // 5,376
-    let critic_fwd = 60 * 64 + 64 * 64 + 64; // 8,000
-                                             // The critic's backward for its weights: dW of all three layers, dA of the upper two.
-    let critic_bwd_w = critic_fwd + (64 + 64 * 64); // 12,160
-                                                    // The critic's backward for its input only: dA of the upper two layers, and of the input
-                                                    // layer the actor's own two action columns.
-    let critic_bwd_in = 64 + 64 * 64 + 64 * 2; // 4,288
-                                               // The actor's backward for its weights: dW of all three, dA of the upper two.
-    let actor_bwd_w = actor_fwd + (64 * 2 + 64 * 64); // 9,600
+    // The forward passes: 5,376 and 8,000.
+    let actor_fwd = 18 * 64 + 64 * 64 + 64 * 2;
+    let critic_fwd = 60 * 64 + 64 * 64 + 64;
+    // The critic's backward for its weights, dW of all three layers and dA of the upper two:
+    // 12,160.
+    let critic_bwd_w = critic_fwd + (64 + 64 * 64);
+    // The critic's backward for its input only, dA of the upper two layers and of the input
+    // layer the actor's own two action columns: 4,288.
+    let critic_bwd_in = 64 + 64 * 64 + 64 * 2;
+    // The actor's backward for its weights, dW of all three and dA of the upper two: 9,600.
+    let actor_bwd_w = actor_fwd + (64 * 2 + 64 * 64);
     let critic_step = actor_fwd /* target actor */ + critic_fwd /* target critic */
         + critic_fwd + critic_bwd_w;
     let actor_step = actor_fwd + critic_fwd + critic_bwd_in + actor_bwd_w;

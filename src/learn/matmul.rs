@@ -93,11 +93,18 @@ pub fn product(
 pub const RELAXED: bool = cfg!(target_feature = "relaxed-simd");
 
 /// The build's product kernel by name: `gemm` natively (`gemm-avx512` in the AVX-512 build on
-/// a CPU with AVX-512F), `simd128` in wasm, `simd128-relaxed` in the relaxed build (`bench
-/// --json` reports it).
+/// a CPU where `gemm` picks its AVX-512 kernels), `simd128` in wasm, `simd128-relaxed` in the
+/// relaxed build (`bench --json` reports it).
 pub fn kernel_name() -> &'static str {
+    // `gemm` takes its AVX-512 kernels where `pulp`'s x86-v4 level is present: AVX-512 F, BW,
+    // CD, DQ and VL together (with the AVX2 level's features, which those CPUs all have).
     #[cfg(all(feature = "avx512", target_arch = "x86_64"))]
-    if std::is_x86_feature_detected!("avx512f") {
+    if std::is_x86_feature_detected!("avx512f")
+        && std::is_x86_feature_detected!("avx512bw")
+        && std::is_x86_feature_detected!("avx512cd")
+        && std::is_x86_feature_detected!("avx512dq")
+        && std::is_x86_feature_detected!("avx512vl")
+    {
         return "gemm-avx512";
     }
     match (cfg!(target_arch = "wasm32"), RELAXED) {

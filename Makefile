@@ -119,9 +119,10 @@ test-rust: tools-cluster
 	$(if $(wildcard $(MPE2_CASES)),MPE2_CASES=$(abspath $(MPE2_CASES))) \
 	  $(if $(wildcard $(RLIABLE_CASES)),RLIABLE_CASES=$(abspath $(RLIABLE_CASES))) \
 	  RAYON_NUM_THREADS=1 cargo test --no-fail-fast
-	# The opt-in AVX-512 build (src/learn/matmul.rs): its products and update rounds against the
-	# ordered product and candle, to the tests' tolerances (on a CPU without AVX-512F, gemm's AVX2).
-	RAYON_NUM_THREADS=1 cargo test --features avx512 --test matmul --test fastmlp
+	# The build without gemm's AVX-512 kernels (src/learn/matmul.rs; on a CPU without AVX-512F
+	# the default build is the same): its products and update rounds against the ordered product
+	# and candle, to the tests' tolerances.
+	RAYON_NUM_THREADS=1 cargo test --no-default-features --test matmul --test fastmlp
 
 # compare --plan under GNU parallel and a one-node Slurm cluster started by the script (as root).
 test-cluster: tools-cluster
@@ -142,14 +143,14 @@ test-browser: tools-chromium dist pkg-relaxed
 # float operations on its own, so its results are bit for bit the portable build's (README,
 # "Host-tuned build"); `make native` builds it for training runs too. The default build stays
 # portable: a binary built on a cluster's login node must run on every compute node.
-# NATIVE_FEATURES=avx512: the opt-in AVX-512 build (src/learn/matmul.rs; a seed's run then
-# depends on the machine), in its own folder; every bench target below then times it.
-NATIVE_FEATURES ?=
-NATIVE_DIR := target/native$(if $(NATIVE_FEATURES),-$(NATIVE_FEATURES))
+# NATIVE_AVX2=1: the build without gemm's AVX-512 kernels (`--no-default-features`, the same
+# bits; src/learn/matmul.rs), in its own folder; every bench target below then times it.
+NATIVE_AVX2 ?=
+NATIVE_DIR := target/native$(if $(NATIVE_AVX2),-avx2)
 NATIVE_BIN := $(NATIVE_DIR)/release/maddpg-e
 native:
 	RUSTFLAGS="-C target-cpu=native" cargo build --release --quiet --bin maddpg-e --target-dir $(NATIVE_DIR) \
-	  $(if $(NATIVE_FEATURES),--features $(NATIVE_FEATURES))
+	  $(if $(NATIVE_AVX2),--no-default-features)
 
 # BENCH_ENV_CYCLES cycles of MPE2 and ours back to back (the host's speed drifts within minutes):
 # the ratio within each cycle, then their median.

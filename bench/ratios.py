@@ -77,7 +77,7 @@ def main():
             # the native run measured on this core in this cycle.
             row[f"{n}_of_peak"] = res[n]["update_gflops"] / res["native"]["peak_gflops"]
         row["native_peak_gflops"] = res["native"]["peak_gflops"]
-        # Which native build ran (`gemm`, or `gemm-avx512` for NATIVE_FEATURES=avx512).
+        # Which native kernel ran (`gemm-avx512` on an AVX-512 CPU, `gemm` elsewhere or for NATIVE_AVX2=1).
         row["native_kernel"] = res["native"]["roofline"]["product_kernel"]
         for b in BATCHES:
             row[f"torch_{b}"] = t[b]

@@ -153,3 +153,68 @@ fn native_products_sum_the_inner_index_in_blocks_of_512() {
         .all(|(w, s)| w.to_bits() == s.to_bits());
     assert!(same, "the blocks of 512 are not the product's");
 }
+
+/// The AVX-512 build gives the AVX2 build's bits (src/learn/matmul/avx2_order.rs): on an
+/// AVX-512 CPU its product, AVX-512 for the packed microkernel and AVX2 for the narrow paths,
+/// against `gemm`'s AVX2 code alone, on the update round's shapes at the batches the presets
+/// use and below and above the narrow paths' bounds (256 outputs, one row or column, an inner
+/// index of 2), with wider hidden layers and an inner index over two blocks of 512. On a CPU
+/// without AVX-512 both are the AVX2 code.
+#[cfg(all(feature = "avx512", target_arch = "x86_64"))]
+#[test]
+fn the_avx512_build_gives_the_avx2_builds_bits() {
+    use maddpg_e::matmul::avx2_product;
+    let nets = [
+        (60, 64),
+        (64, 64),
+        (64, 1),
+        (18, 64),
+        (64, 2),
+        (64, 16),
+        (44, 128),
+        (128, 256),
+    ];
+    let mut shapes: Vec<(usize, usize, usize)> = Vec::new();
+    for rows in [1, 2, 3, 7, 64, 127, 128, 129, 256, 257, 1000, 1024, 1100] {
+        for (din, dout) in nets {
+            shapes.push((rows, din, dout));
+        }
+    }
+    shapes.extend(SHAPES);
+    for (rows, din, dout) in shapes {
+        each_product(rows, din, dout, &mut |what, (m, n, k), a, b| {
+            let mut want = vec![f32::NAN; m * n];
+            avx2_product((m, n, k), &mut want, a, b);
+            let mut got = vec![f32::NAN; m * n];
+            product((m, n, k), &mut got, a, b, &mut Vec::new());
+            let same = got
+                .iter()
+                .zip(&want)
+                .all(|(g, w)| g.to_bits() == w.to_bits());
+            assert!(
+                same,
+                "{what} at rows {rows}, din {din}, dout {dout}: not the AVX2 build's bits"
+            );
+        });
+        // The input gradient by an actor's own two action columns (fastmlp::backward).
+        let w = random(din * dout, 6);
+        let dz = random(rows * dout, 7);
+        let cols = din.min(2);
+        let (a, b) = (
+            Operand::rows(&dz, dout),
+            Operand::rows(&w[..cols * dout], dout).t(),
+        );
+        let mut want = vec![f32::NAN; rows * cols];
+        avx2_product((rows, cols, dout), &mut want, a, b);
+        let mut got = vec![f32::NAN; rows * cols];
+        product((rows, cols, dout), &mut got, a, b, &mut Vec::new());
+        let same = got
+            .iter()
+            .zip(&want)
+            .all(|(g, w)| g.to_bits() == w.to_bits());
+        assert!(
+            same,
+            "action columns at rows {rows}, din {din}, dout {dout}: not the AVX2 bits"
+        );
+    }
+}

@@ -42,7 +42,7 @@ fn playground_trains_in_chunks_and_exports_rows_of_the_schema_width() {
     assert_eq!(pg.apply(r#"{"emotion": {"phi": 0.5}}"#).unwrap(), 4);
     // A scripted team's episode: whole frames, and a name it does not know is an error.
     let frames = pg.scripted_episode("greedy", 3).unwrap();
-    assert!(frames.len() >= 2 * FRAME_LEN && frames.len() % FRAME_LEN == 0);
+    assert!(frames.len() >= 2 * FRAME_LEN && frames.len().is_multiple_of(FRAME_LEN));
     assert!(pg.scripted_episode("rush", 3).is_err());
     // Play mode.
     pg.play_start(1);

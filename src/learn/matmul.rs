@@ -11,11 +11,13 @@
 //! and every committed native run was made with it. Its blocks of the inner index are fixed
 //! here ([`GEMM_KC`]), so that they do not follow the machine's cache.
 //!
-//! **The AVX-512 build** (opt-in, native only: `--features avx512`, `make native
-//! NATIVE_FEATURES=avx512`) lets `gemm` choose its AVX-512 kernels on a CPU that has them:
-//! 1.4-1.6x the update round on an AVX-512 core (docs/BENCHMARKS.md), but their sums are not the
-//! AVX2 kernels' to the bit, so a seed's run then differs between machines with and without
-//! AVX-512 (a committed run does not replay in it). The default native build never uses them.
+//! **AVX-512** (native, the `avx512` feature, on by default; off with `--no-default-features`):
+//! on a CPU with AVX-512F `gemm` takes its AVX-512 kernels, 1.3-1.6x the update round
+//! (docs/BENCHMARKS.md). Its packed microkernel sums each output in the same fused chain as the
+//! AVX2 one; its narrow paths (one row or column, a few outputs) keep a partial sum per lane
+//! and would sum 16 lanes instead of 8, so those calls run on `gemm`'s AVX2 code
+//! ([`avx2_order`]): the build gives the AVX2 build's bits on every machine
+//! (`tests/matmul.rs`; the committed runs replay byte for byte in it).
 //!
 //! **The relaxed build** (opt-in, `make pkg-relaxed`: wasm with `+relaxed-simd`) runs the same
 //! kernel with WebAssembly's relaxed multiply-add, which V8 fuses on a CPU with FMA: 1.1-1.35x
@@ -92,19 +94,12 @@ pub fn product(
 /// build). [`ordered`] keeps its definition in every build.
 pub const RELAXED: bool = cfg!(target_feature = "relaxed-simd");
 
-/// The build's product kernel by name: `gemm` natively (`gemm-avx512` in the AVX-512 build on
-/// a CPU where `gemm` picks its AVX-512 kernels), `simd128` in wasm, `simd128-relaxed` in the
-/// relaxed build (`bench --json` reports it).
+/// The build's product kernel by name: `gemm` natively (`gemm-avx512` with the `avx512`
+/// feature on a CPU where `gemm` picks its AVX-512 kernels), `simd128` in wasm,
+/// `simd128-relaxed` in the relaxed build (`bench --json` reports it).
 pub fn kernel_name() -> &'static str {
-    // `gemm` takes its AVX-512 kernels where `pulp`'s x86-v4 level is present: AVX-512 F, BW,
-    // CD, DQ and VL together (with the AVX2 level's features, which those CPUs all have).
     #[cfg(all(feature = "avx512", target_arch = "x86_64"))]
-    if std::is_x86_feature_detected!("avx512f")
-        && std::is_x86_feature_detected!("avx512bw")
-        && std::is_x86_feature_detected!("avx512cd")
-        && std::is_x86_feature_detected!("avx512dq")
-        && std::is_x86_feature_detected!("avx512vl")
-    {
+    if avx2_order::gemm_takes_avx512() {
         return "gemm-avx512";
     }
     match (cfg!(target_arch = "wasm32"), RELAXED) {
@@ -153,6 +148,81 @@ pub const GEMM_KC: usize = 512;
 
 /// Single-threaded calls of the `gemm` kernels, one per block of [`GEMM_KC`] of the inner index.
 fn gemm_product((m, n, k): (usize, usize, usize), dst: &mut [f32], a: Operand, b: Operand) {
+    #[cfg(all(feature = "avx512", target_arch = "x86_64"))]
+    gemm_blocks((m, n, k), dst, a, b, avx2_order::product);
+    #[cfg(not(all(feature = "avx512", target_arch = "x86_64")))]
+    gemm_blocks((m, n, k), dst, a, b, gemm_call);
+}
+
+/// [`product`] of the AVX-512 build on `gemm`'s AVX2 code alone, whatever the CPU: the AVX2
+/// build's result, which the AVX-512 build must give to the bit ([`avx2_order`]).
+#[cfg(all(feature = "avx512", target_arch = "x86_64"))]
+pub fn avx2_product((m, n, k): (usize, usize, usize), dst: &mut [f32], a: Operand, b: Operand) {
+    check((m, n, k), dst, &a, &b);
+    gemm_blocks((m, n, k), dst, a, b, avx2_order::on_avx2);
+}
+
+/// One call of `gemm`: (m, n, k), dst and its (column, row) strides, whether to add to dst,
+/// then each operand and its strides.
+type GemmCall = unsafe fn(
+    (usize, usize, usize),
+    *mut f32,
+    (isize, isize),
+    bool,
+    *const f32,
+    (isize, isize),
+    *const f32,
+    (isize, isize),
+);
+
+/// `gemm::gemm` with alpha = beta = 1 (dst = dst + A B where it reads dst), no conjugation,
+/// one thread.
+///
+/// # Safety
+/// `gemm::gemm`'s: every index read or written inside the buffers, dst aliasing neither operand.
+#[cfg(not(all(feature = "avx512", target_arch = "x86_64")))]
+#[allow(clippy::too_many_arguments)]
+unsafe fn gemm_call(
+    (m, n, k): (usize, usize, usize),
+    dst: *mut f32,
+    (dst_cs, dst_rs): (isize, isize),
+    read_dst: bool,
+    lhs: *const f32,
+    (lhs_cs, lhs_rs): (isize, isize),
+    rhs: *const f32,
+    (rhs_cs, rhs_rs): (isize, isize),
+) {
+    gemm::gemm(
+        m,
+        n,
+        k,
+        dst,
+        dst_cs,
+        dst_rs,
+        read_dst,
+        lhs,
+        lhs_cs,
+        lhs_rs,
+        rhs,
+        rhs_cs,
+        rhs_rs,
+        1.0,
+        1.0,
+        false,
+        false,
+        false,
+        gemm::Parallelism::None,
+    );
+}
+
+/// The product as calls of `call`, one per block of [`GEMM_KC`] of the inner index.
+fn gemm_blocks(
+    (m, n, k): (usize, usize, usize),
+    dst: &mut [f32],
+    a: Operand,
+    b: Operand,
+    call: GemmCall,
+) {
     if m == 0 || n == 0 {
         return;
     }
@@ -163,28 +233,17 @@ fn gemm_product((m, n, k): (usize, usize, usize), dst: &mut [f32], a: Operand, b
         // A's columns and B's rows lies inside them), and dst does not alias a or b (it is a
         // unique borrow).
         unsafe {
-            gemm::gemm(
-                m,
-                n,
-                kb,
+            call(
+                (m, n, kb),
                 dst.as_mut_ptr(),
-                1,
-                n as isize,
+                (1, n as isize),
                 // After the first block: dst = 1 dst + 1 (this block's sum), as gemm adds its
                 // own blocks.
                 p0 > 0,
                 a.data.as_ptr().add(p0 * a.cs),
-                a.cs as isize,
-                a.rs as isize,
+                (a.cs as isize, a.rs as isize),
                 b.data.as_ptr().add(p0 * b.rs),
-                b.cs as isize,
-                b.rs as isize,
-                1.0,
-                1.0,
-                false,
-                false,
-                false,
-                gemm::Parallelism::None,
+                (b.cs as isize, b.rs as isize),
             );
         }
         p0 += kb;
@@ -283,3 +342,6 @@ pub fn plain((m, n, k): (usize, usize, usize), dst: &mut [f32], a: Operand, b: O
 
 #[cfg(target_arch = "wasm32")]
 pub(crate) mod simd128;
+
+#[cfg(all(feature = "avx512", target_arch = "x86_64"))]
+pub mod avx2_order;

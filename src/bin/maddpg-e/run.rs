@@ -154,6 +154,24 @@ pub type Progress<'a> = &'a (dyn Fn(usize, f64) + Sync);
 pub const ROLLING: usize = 100;
 
 /// Trains `cfg` in `dir` to the end (or to a signal).
+/// Says once per process when a candle-engine run sums by the CPU: in the default build on an
+/// AVX-512 CPU candle calls `gemm`'s AVX-512 kernels, whose narrow products do not give the
+/// AVX2 kernels' bits (src/learn/matmul/avx2_order.rs covers the fast engine only).
+fn note_candle_on_avx512(cfg: &Config) {
+    static SAID: std::sync::Once = std::sync::Once::new();
+    if cfg.train.engine == maddpg_e::config::Engine::Candle
+        && maddpg_e::matmul::kernel_name() == "gemm-avx512"
+    {
+        SAID.call_once(|| {
+            eprintln!(
+                "maddpg-e: note: train.engine = candle on an AVX-512 CPU sums its products by \
+                 this CPU (runs made without AVX-512 differ in the last bits); a build with \
+                 `cargo build --release --no-default-features` gives the AVX2 sums"
+            )
+        });
+    }
+}
+
 pub fn train_in(
     cfg: Config,
     dir: &Path,
@@ -165,6 +183,7 @@ pub fn train_in(
         return Ok(done);
     }
     std::fs::create_dir_all(dir).map_err(|e| io(dir, "the folder", e))?;
+    note_candle_on_avx512(&cfg);
     let t0 = Instant::now();
     let (mut tr, resumed_from) = if existing == Existing::Resume && dir.join(SNAPSHOT).exists() {
         let bytes = std::fs::read(dir.join(SNAPSHOT))?;

@@ -1,0 +1,167 @@
+//! The AVX-512 build's products with the AVX2 build's bits (native, the `avx512` feature, on by
+//! default).
+//!
+//! `gemm` reaches an output by one of two kinds of code. Its packed microkernel sums each
+//! output in one fused multiply-add chain over the inner index, in order, whatever its vector
+//! width: with every call's inner index at most [`super::GEMM_KC`] long (so `gemm` never cuts it
+//! into cache blocks of its own), its AVX-512 and AVX2 microkernels give the same bits. Its
+//! narrow paths do not: the "horizontal" kernel (outputs `m n <= 256` with both operands
+//! contiguous along the inner index) and the matrix-vector products (`m` or `n` of 1) keep
+//! one partial sum per vector lane and add the lanes at the end, 16 lanes with AVX-512 and 8
+//! with AVX2, so their sums differ (the critic's output layer, `B x 64 -> B x 1`, at every
+//! batch; the input gradient by an actor's two action columns below 129 rows).
+//!
+//! So on a CPU where `gemm` takes its AVX-512 code, [`product`] sends every call that does not
+//! reach the packed microkernel to `gemm`'s AVX2 code instead: the same generic driver
+//! (`gemm_common::gemm::gemm_basic_generic`) with the AVX2 kernels' tables, which is what
+//! `gemm` itself runs on a CPU without AVX-512. The narrow calls are under 1 % of a round's FLOPs
+//! (the critics' output layers, 64 inputs and one output), so the build keeps AVX-512's speed.
+//! `tests/matmul.rs` compares the two on every shape of the nets' passes, and the committed
+//! runs replay byte for byte in this build (docs/BENCHMARKS.md).
+
+use gemm_common::simd::{MixedSimd, V3};
+use gemm_f32::microkernel::fma::f32 as avx2;
+
+/// Whether `gemm` runs its AVX-512 code on this CPU (it checks AVX-512F alone, then uses
+/// AVX-512F instructions only).
+pub fn gemm_takes_avx512() -> bool {
+    std::is_x86_feature_detected!("avx512f")
+}
+
+/// `gemm::gemm` as `super::gemm_product` calls it (alpha = beta = 1, no conjugation, one
+/// thread), with the AVX2 code for the calls that would not reach the packed microkernel.
+///
+/// # Safety
+/// The caller's contract of `gemm::gemm`: every index read or written lies inside the
+/// buffers, and `dst` aliases neither operand.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn product(
+    (m, n, k): (usize, usize, usize),
+    dst: *mut f32,
+    (dst_cs, dst_rs): (isize, isize),
+    read_dst: bool,
+    lhs: *const f32,
+    (lhs_cs, lhs_rs): (isize, isize),
+    rhs: *const f32,
+    (rhs_cs, rhs_rs): (isize, isize),
+) {
+    if gemm_takes_avx512() && !reaches_microkernel((m, n, k), (dst_cs, dst_rs), (lhs_cs, rhs_rs)) {
+        on_avx2(
+            (m, n, k),
+            dst,
+            (dst_cs, dst_rs),
+            read_dst,
+            lhs,
+            (lhs_cs, lhs_rs),
+            rhs,
+            (rhs_cs, rhs_rs),
+        );
+    } else {
+        gemm::gemm(
+            m,
+            n,
+            k,
+            dst,
+            dst_cs,
+            dst_rs,
+            read_dst,
+            lhs,
+            lhs_cs,
+            lhs_rs,
+            rhs,
+            rhs_cs,
+            rhs_rs,
+            1.0,
+            1.0,
+            false,
+            false,
+            false,
+            gemm::Parallelism::None,
+        );
+    }
+}
+
+/// The same call on `gemm`'s AVX2 code whatever the CPU has: what the AVX2 build computes
+/// (`tests/matmul.rs` compares [`product`] with it on every shape of the nets' passes).
+///
+/// # Safety
+/// As [`product`]'s.
+#[allow(clippy::too_many_arguments)]
+pub unsafe fn on_avx2(
+    (m, n, k): (usize, usize, usize),
+    dst: *mut f32,
+    (dst_cs, dst_rs): (isize, isize),
+    read_dst: bool,
+    lhs: *const f32,
+    (lhs_cs, lhs_rs): (isize, isize),
+    rhs: *const f32,
+    (rhs_cs, rhs_rs): (isize, isize),
+) {
+    // `gemm::gemm`'s own first step: a destination with contiguous columns is computed as
+    // its transpose, dst^T = rhs^T lhs^T (our strides are never negative, its second step).
+    let (m, n, dst_cs, dst_rs, lhs, lhs_cs, lhs_rs, rhs, rhs_cs, rhs_rs) = if dst_cs < dst_rs {
+        (
+            n, m, dst_rs, dst_cs, rhs, rhs_rs, rhs_cs, lhs, lhs_rs, lhs_cs,
+        )
+    } else {
+        (
+            m, n, dst_cs, dst_rs, lhs, lhs_cs, lhs_rs, rhs, rhs_cs, rhs_rs,
+        )
+    };
+    // What `gemm_f32`'s AVX2 entry point (`fma::gemm_basic`) runs: 8 lanes, its microkernel
+    // and horizontal-kernel tables, a plain multiply-add for its scalar fallbacks.
+    const N: usize = 8;
+    gemm_common::gemm::gemm_basic_generic::<
+        _,
+        f32,
+        N,
+        { avx2::MR_DIV_N * N },
+        { avx2::NR },
+        { avx2::MR_DIV_N },
+        { avx2::H_M },
+        { avx2::H_N },
+    >(
+        <V3 as MixedSimd<f32, f32, f32, f32>>::try_new().expect("an AVX-512 CPU has AVX2 and FMA"),
+        m,
+        n,
+        k,
+        dst,
+        dst_cs,
+        dst_rs,
+        read_dst,
+        lhs,
+        lhs_cs,
+        lhs_rs,
+        rhs,
+        rhs_cs,
+        rhs_rs,
+        1.0,
+        1.0,
+        false,
+        false,
+        false,
+        |a, b, c| a * b + c,
+        &avx2::UKR,
+        &avx2::H_UKR,
+        false,
+        gemm::Parallelism::None,
+    );
+}
+
+/// Whether `gemm_common::gemm::gemm_basic_generic` would take its packed microkernel for this
+/// call (after `gemm::gemm`'s transpose), the only path whose bits do not follow the vector
+/// width; a superset of its narrow paths' conditions is kept out (any `m` or `n` of 1, any
+/// inner index of 2 or less), whose AVX2 code is what the AVX2 build runs anyway.
+fn reaches_microkernel(
+    (m, n, k): (usize, usize, usize),
+    (dst_cs, dst_rs): (isize, isize),
+    (lhs_cs, rhs_rs): (isize, isize),
+) -> bool {
+    let (m, n, lhs_cs, rhs_rs) = if dst_cs < dst_rs {
+        (n, m, rhs_rs, lhs_cs)
+    } else {
+        (m, n, lhs_cs, rhs_rs)
+    };
+    let horizontal = lhs_cs == 1 && rhs_rs == 1 && m * n <= 16 * 16;
+    k > 2 && m > 1 && n > 1 && !horizontal && k <= super::GEMM_KC
+}

@@ -5,17 +5,18 @@
 //! output in one fused multiply-add chain over the inner index, in order, whatever its vector
 //! width: with every call's inner index at most [`super::GEMM_KC`] long (so `gemm` never cuts it
 //! into cache blocks of its own), its AVX-512 and AVX2 microkernels give the same bits. Its
-//! narrow paths do not: the "horizontal" kernel (outputs `m n <= 256` with both operands
-//! contiguous along the inner index) and the matrix-vector products (`m` or `n` of 1) keep
-//! one partial sum per vector lane and add the lanes at the end, 16 lanes with AVX-512 and 8
-//! with AVX2, so their sums differ (the critic's output layer, `B x 64 -> B x 1`, at every
+//! two narrow paths do not: the "horizontal" kernel (outputs `m n <= 256` with both operands
+//! contiguous along the inner index) and the row-major matrix-vector product (`m` or `n` of
+//! 1, the other operand contiguous along the inner index) keep one partial sum per vector lane
+//! and add the lanes at the end, 16 lanes with AVX-512 and 8 with AVX2, so their sums differ (the critic's output layer, `B x 64 -> B x 1`, at every
 //! batch; the input gradient by an actor's two action columns below 129 rows).
 //!
-//! So on a CPU where `gemm` takes its AVX-512 code, [`product`] sends every call that does not
-//! reach the packed microkernel to `gemm`'s AVX2 code instead: the same generic driver
+//! So on a CPU where `gemm` takes its AVX-512 code, [`product`] sends the calls that would take
+//! those two paths to `gemm`'s AVX2 code instead: the same generic driver
 //! (`gemm_common::gemm::gemm_basic_generic`) with the AVX2 kernels' tables, which is what
-//! `gemm` itself runs on a CPU without AVX-512. The narrow calls are under 1 % of a round's FLOPs
-//! (the critics' output layers, 64 inputs and one output), so the build keeps AVX-512's speed.
+//! `gemm` itself runs on a CPU without AVX-512. Those calls are under 1 % of a round's FLOPs
+//! (the critics' output layers' forward pass, 64 inputs and one output): they cost 2-5 % of the
+//! AVX-512 kernels' update round (docs/BENCHMARKS.md), and the build keeps the rest of its speed.
 //! `tests/matmul.rs` compares the two on every shape of the nets' passes, and the committed
 //! runs replay byte for byte in this build (docs/BENCHMARKS.md).
 
@@ -45,7 +46,14 @@ pub unsafe fn product(
     rhs: *const f32,
     (rhs_cs, rhs_rs): (isize, isize),
 ) {
-    if gemm_takes_avx512() && !reaches_microkernel((m, n, k), (dst_cs, dst_rs), (lhs_cs, rhs_rs)) {
+    if gemm_takes_avx512()
+        && width_dependent(
+            (m, n, k),
+            (dst_cs, dst_rs),
+            (lhs_cs, lhs_rs),
+            (rhs_cs, rhs_rs),
+        )
+    {
         on_avx2(
             (m, n, k),
             dst,
@@ -148,20 +156,42 @@ pub unsafe fn on_avx2(
     );
 }
 
-/// Whether `gemm_common::gemm::gemm_basic_generic` would take its packed microkernel for this
-/// call (after `gemm::gemm`'s transpose), the only path whose bits do not follow the vector
-/// width; a superset of its narrow paths' conditions is kept out (any `m` or `n` of 1, any
-/// inner index of 2 or less), whose AVX2 code is what the AVX2 build runs anyway.
-fn reaches_microkernel(
+/// Whether `gemm_common::gemm::gemm_basic_generic` would compute this call (after
+/// `gemm::gemm`'s transpose) in code whose sums follow the vector width: its horizontal kernel
+/// (at most 256 outputs, both operands contiguous along the inner index) or its row-major
+/// matrix-vector product (one column or row, reduced across lanes). Its other paths give the
+/// same bits at either width: the packed microkernel (one fused chain per output, in order),
+/// the column-major matrix-vector product (fused chains per output, by the vector or by the
+/// scalar fallback alike) and the inner index of 2 or less (scalar code). Its checks, in its
+/// order.
+fn width_dependent(
     (m, n, k): (usize, usize, usize),
     (dst_cs, dst_rs): (isize, isize),
-    (lhs_cs, rhs_rs): (isize, isize),
+    (lhs_cs, lhs_rs): (isize, isize),
+    (rhs_cs, rhs_rs): (isize, isize),
 ) -> bool {
-    let (m, n, lhs_cs, rhs_rs) = if dst_cs < dst_rs {
-        (n, m, rhs_rs, lhs_cs)
+    let (m, n, dst_cs, dst_rs, lhs_cs, lhs_rs, rhs_cs, rhs_rs) = if dst_cs < dst_rs {
+        (n, m, dst_rs, dst_cs, rhs_rs, rhs_cs, lhs_rs, lhs_cs)
     } else {
-        (m, n, lhs_cs, rhs_rs)
+        (m, n, dst_cs, dst_rs, lhs_cs, lhs_rs, rhs_cs, rhs_rs)
     };
-    let horizontal = lhs_cs == 1 && rhs_rs == 1 && m * n <= 16 * 16;
-    k > 2 && m > 1 && n > 1 && !horizontal && k <= super::GEMM_KC
+    if m == 0 || n == 0 || k == 0 {
+        return false;
+    }
+    if lhs_cs == 1 && rhs_rs == 1 && m * n <= 16 * 16 {
+        return true; // the horizontal kernel
+    }
+    if k <= 2 {
+        return false; // `gevv`
+    }
+    if n <= 1 && lhs_rs == 1 && dst_rs == 1 {
+        return false; // column-major matrix-vector product
+    }
+    if n <= 1 && lhs_cs == 1 && rhs_rs == 1 {
+        return true; // row-major matrix-vector product
+    }
+    if m <= 1 && rhs_cs == 1 && dst_cs == 1 {
+        return false; // the same, transposed
+    }
+    m <= 1 && rhs_rs == 1 && lhs_cs == 1
 }

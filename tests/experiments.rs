@@ -76,6 +76,9 @@ fn train_args(out: &Path, episodes: &str, every: &str) -> Vec<String> {
     .map(|s| s.to_string())
     .collect();
     v.push(format!("train.checkpoint_every={every}"));
+    // A snapshot at every `every` episodes, however soon after the last.
+    v.push("--set".into());
+    v.push("train.checkpoint_seconds=0".into());
     v.extend(QUICK.iter().map(|s| s.to_string()));
     v.push("--out".into());
     v.push(out.display().to_string());
@@ -116,6 +119,32 @@ fn wait_for_snapshot(dir: &Path, child: &mut Child) {
 
 fn read(p: PathBuf) -> Vec<u8> {
     std::fs::read(&p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// A snapshot comes at every `checkpoint_every` episodes only once `checkpoint_seconds` have
+/// passed since the last (or the session's start): the same run writes 3 at a gap of 0 and
+/// none at a gap of an hour, and the same curve either way.
+#[test]
+fn snapshots_wait_for_their_gap() {
+    let base = tmp("gap");
+    let mut runs = Vec::new();
+    for (name, gap) in [("hour", "3600"), ("none", "0")] {
+        let out = base.join(name);
+        let mut args = train_args(&out, "20", "5");
+        args.push("--set".into());
+        args.push(format!("train.checkpoint_seconds={gap}"));
+        let args: Vec<&str> = args.iter().map(|s| s.as_str()).collect();
+        let o = ok(cmd(&args).output().unwrap());
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        runs.push((v["checkpoint_writes"].as_u64(), read(out.join("curve.csv"))));
+    }
+    assert_eq!(
+        runs[0].0,
+        Some(0),
+        "an hour's gap: no snapshot in 20 episodes"
+    );
+    assert_eq!(runs[1].0, Some(3), "no gap: episodes 5, 10 and 15");
+    assert_eq!(runs[0].1, runs[1].1, "the snapshots changed the run");
 }
 
 #[test]

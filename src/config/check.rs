@@ -230,6 +230,13 @@ impl Config {
         c.range("train.noise_decay", t.noise_decay, 0.0, 1.0, false);
         c.range("train.noise_corr", t.noise_corr, 0.0, 0.999, false);
         c.count("train.checkpoint_every", t.checkpoint_every, 1, 10_000_000);
+        c.range(
+            "train.checkpoint_seconds",
+            t.checkpoint_seconds,
+            0.0,
+            1e9,
+            false,
+        );
         c.count("train.demo_episodes", t.demo_episodes, 0, t.episodes);
         c.range("train.demo_bc", t.demo_bc, 0.0, 1e3, false);
         if t.demo_bc > 0.0 {

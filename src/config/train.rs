@@ -127,10 +127,16 @@ pub struct TrainConfig {
     /// push (braking, a turn) lasts about `1 / (1 - rho)` steps. 0 (the default) is SPEC 4's
     /// independent Gaussian noise.
     pub noise_corr: f64,
-    /// The CLI writes a resumable snapshot every this many episodes. 1,000: about 20-45 s of a
-    /// `paper` run and 5-30 s of a `browser` run here, so an interruption loses under a minute.
-    /// It changes nothing in the results.
+    /// The CLI writes a resumable snapshot at every this many episodes (and on Ctrl-C or
+    /// SIGTERM), once `checkpoint_seconds` have passed since the last. 1,000 episodes: 1-10 s of
+    /// a `paper` run on the Zen 5 host. It changes nothing in the results.
     pub checkpoint_every: usize,
+    /// The least time between two snapshots, in seconds of the CLI's session: at 60 (the
+    /// default) an interruption loses at most about a minute, and a 30,000-episode `paper` run
+    /// writes 1-2 snapshots instead of 29 (each up to 473 MB, nearly all of it the replay buffer:
+    /// 15-17 s of a 136 s run, docs/BENCHMARKS.md). 0 snapshots at every `checkpoint_every`
+    /// episodes. It changes nothing in the results.
+    pub checkpoint_seconds: f64,
     /// How an update round is computed: `fast` (hand-written passes, `src/fastmlp.rs`) or
     /// `candle` (candle's ops and autograd). They agree to float rounding, not bit for bit.
     pub engine: Engine,
@@ -198,6 +204,7 @@ impl Default for TrainConfig {
             noise_decay: 0.6,
             noise_corr: 0.0,
             checkpoint_every: 1_000,
+            checkpoint_seconds: 60.0,
             engine: Engine::Fast,
             demo_episodes: 0,
             demo_policy: DemoPolicy::Encircle,

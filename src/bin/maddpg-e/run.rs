@@ -1,8 +1,9 @@
 //! One training run in one folder, safe to interrupt and to resume.
 //!
 //! The folder holds `config.json` (the resolved config), `episodes.csv` (written as episodes
-//! finish), `checkpoint.safetensors` (a snapshot every `train.checkpoint_every` episodes and on
-//! Ctrl-C or SIGTERM, written atomically), and once the run is done `model.safetensors`,
+//! finish), `checkpoint.safetensors` (a snapshot every `train.checkpoint_every` episodes once
+//! `train.checkpoint_seconds` have passed since the last, and on Ctrl-C or SIGTERM, written
+//! atomically), and once the run is done `model.safetensors`,
 //! `curve.csv` and `summary.json`. `summary.json` is written last: its presence marks a finished
 //! run, and the snapshot is then removed (it can be as large as the replay buffer).
 //!
@@ -207,7 +208,12 @@ pub fn train_in(
         .open(dir.join(EPISODES))
         .map_err(|e| io(dir, EPISODES, e))?;
     let mut csv = std::io::BufWriter::new(file);
-    let every = tr.cfg.train.checkpoint_every;
+    let (every, gap) = (
+        tr.cfg.train.checkpoint_every,
+        tr.cfg.train.checkpoint_seconds,
+    );
+    // The session's start counts as a snapshot: a resumed run has one that recent.
+    let mut last_snapshot = Instant::now();
     let mut snaps = SnapshotStats::default();
     // The last snapshot's sync and rename, on its own thread while training goes on.
     let mut syncing: Option<Syncing> = None;
@@ -230,7 +236,8 @@ pub fn train_in(
         let n = tr.episodes_done();
         progress(n, rate(&window));
         let stop = STOP.load(Ordering::SeqCst);
-        if (n % every == 0 || stop) && !tr.finished() {
+        let due = n % every == 0 && last_snapshot.elapsed().as_secs_f64() >= gap;
+        if (due || stop) && !tr.finished() {
             // The CSV reaches the snapshot's episode before the snapshot exists.
             csv.flush().map_err(|e| io(dir, EPISODES, e))?;
             // The last one must be in place before its `.tmp` is written again.
@@ -239,6 +246,7 @@ pub fn train_in(
             let written =
                 maddpg_e::snapshot::write_unsynced(&tr.snapshot_parts()?, &dir.join(SNAPSHOT))?;
             snaps.record(t.elapsed().as_secs_f64(), &written.tmp);
+            last_snapshot = Instant::now();
             if stop {
                 written.commit()?;
             } else {

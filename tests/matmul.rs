@@ -10,6 +10,15 @@ use wasm_bindgen_test::wasm_bindgen_test as test;
 use maddpg_e::matmul::{ordered, plain, product, Operand};
 use maddpg_e::rng::Rng;
 
+/// Whether two results are the same floats to the bit.
+fn same_bits(got: &[f32], want: &[f32]) -> bool {
+    got.len() == want.len()
+        && got
+            .iter()
+            .zip(want)
+            .all(|(g, w)| g.to_bits() == w.to_bits())
+}
+
 fn random(len: usize, seed: u64) -> Vec<f32> {
     let mut v = vec![0f32; len];
     Rng::new(seed).fill_uniform(&mut v, 1.0);
@@ -70,10 +79,7 @@ fn the_ordered_kernel_gives_the_bits_of_its_definition() {
             plain((m, n, k), &mut want, a, b);
             let mut got = vec![f32::NAN; m * n];
             ordered((m, n, k), &mut got, a, b, &mut vec![1.0; 5]);
-            let same = got
-                .iter()
-                .zip(&want)
-                .all(|(g, w)| g.to_bits() == w.to_bits());
+            let same = same_bits(&got, &want);
             assert!(
                 same,
                 "{what} at rows {rows}, din {din}, dout {dout}: not the same bits"
@@ -147,10 +153,7 @@ fn native_products_sum_the_inner_index_in_blocks_of_512() {
             *s = if p0 == 0 { *v } else { *s + v };
         }
     }
-    let same = whole
-        .iter()
-        .zip(&sum)
-        .all(|(w, s)| w.to_bits() == s.to_bits());
+    let same = same_bits(&whole, &sum);
     assert!(same, "the blocks of 512 are not the product's");
 }
 
@@ -187,10 +190,7 @@ fn the_avx512_build_gives_the_avx2_builds_bits() {
             avx2_product((m, n, k), &mut want, a, b);
             let mut got = vec![f32::NAN; m * n];
             product((m, n, k), &mut got, a, b, &mut Vec::new());
-            let same = got
-                .iter()
-                .zip(&want)
-                .all(|(g, w)| g.to_bits() == w.to_bits());
+            let same = same_bits(&got, &want);
             assert!(
                 same,
                 "{what} at rows {rows}, din {din}, dout {dout}: not the AVX2 build's bits"
@@ -208,10 +208,7 @@ fn the_avx512_build_gives_the_avx2_builds_bits() {
         avx2_product((rows, cols, dout), &mut want, a, b);
         let mut got = vec![f32::NAN; rows * cols];
         product((rows, cols, dout), &mut got, a, b, &mut Vec::new());
-        let same = got
-            .iter()
-            .zip(&want)
-            .all(|(g, w)| g.to_bits() == w.to_bits());
+        let same = same_bits(&got, &want);
         assert!(
             same,
             "action columns at rows {rows}, din {din}, dout {dout}: not the AVX2 bits"

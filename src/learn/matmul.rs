@@ -162,48 +162,75 @@ pub fn avx2_product((m, n, k): (usize, usize, usize), dst: &mut [f32], a: Operan
     gemm_blocks((m, n, k), dst, a, b, avx2_order::on_avx2);
 }
 
-/// One call of `gemm`: (m, n, k), dst and its (column, row) strides, whether to add to dst,
-/// then each operand and its strides.
-type GemmCall = unsafe fn(
-    (usize, usize, usize),
-    *mut f32,
-    (isize, isize),
-    bool,
-    *const f32,
-    (isize, isize),
-    *const f32,
-    (isize, isize),
-);
+/// One call of `gemm`, in its own terms: `dst (m x n) = A (m x k) B (k x n)`, each matrix by
+/// a pointer and its (column, row) strides, plus whether dst is added to (`read_dst`).
+#[derive(Clone, Copy)]
+struct GemmArgs {
+    mnk: (usize, usize, usize),
+    dst: *mut f32,
+    dst_strides: (isize, isize),
+    read_dst: bool,
+    lhs: *const f32,
+    lhs_strides: (isize, isize),
+    rhs: *const f32,
+    rhs_strides: (isize, isize),
+}
+
+#[cfg(all(feature = "avx512", target_arch = "x86_64"))]
+impl GemmArgs {
+    /// The same call as `gemm::gemm` sees it after its first step: a destination with
+    /// contiguous columns is computed as its transpose, dst^T = B^T A^T (our strides are never
+    /// negative, its second step).
+    fn as_gemm_sees_it(self) -> GemmArgs {
+        let (m, n, _) = self.mnk;
+        let (dst_cs, dst_rs) = self.dst_strides;
+        if dst_cs >= dst_rs {
+            return self;
+        }
+        let flip = |(cs, rs): (isize, isize)| (rs, cs);
+        GemmArgs {
+            mnk: (n, m, self.mnk.2),
+            dst_strides: (dst_rs, dst_cs),
+            lhs: self.rhs,
+            lhs_strides: flip(self.rhs_strides),
+            rhs: self.lhs,
+            rhs_strides: flip(self.lhs_strides),
+            ..self
+        }
+    }
+}
+
+/// A kernel that computes a [`GemmArgs`].
+///
+/// # Safety
+/// `gemm::gemm`'s: every index read or written inside the buffers, dst aliasing neither operand.
+type GemmCall = unsafe fn(GemmArgs);
 
 /// `gemm::gemm` with alpha = beta = 1 (dst = dst + A B where it reads dst), no conjugation,
 /// one thread.
 ///
 /// # Safety
-/// `gemm::gemm`'s: every index read or written inside the buffers, dst aliasing neither operand.
-#[cfg(not(all(feature = "avx512", target_arch = "x86_64")))]
-#[allow(clippy::too_many_arguments)]
-unsafe fn gemm_call(
-    (m, n, k): (usize, usize, usize),
-    dst: *mut f32,
-    (dst_cs, dst_rs): (isize, isize),
-    read_dst: bool,
-    lhs: *const f32,
-    (lhs_cs, lhs_rs): (isize, isize),
-    rhs: *const f32,
-    (rhs_cs, rhs_rs): (isize, isize),
-) {
+/// As [`GemmCall`]'s.
+unsafe fn gemm_call(c: GemmArgs) {
+    let GemmArgs {
+        mnk: (m, n, k),
+        dst_strides: (dst_cs, dst_rs),
+        lhs_strides: (lhs_cs, lhs_rs),
+        rhs_strides: (rhs_cs, rhs_rs),
+        ..
+    } = c;
     gemm::gemm(
         m,
         n,
         k,
-        dst,
+        c.dst,
         dst_cs,
         dst_rs,
-        read_dst,
-        lhs,
+        c.read_dst,
+        c.lhs,
         lhs_cs,
         lhs_rs,
-        rhs,
+        c.rhs,
         rhs_cs,
         rhs_rs,
         1.0,
@@ -233,18 +260,18 @@ fn gemm_blocks(
         // A's columns and B's rows lies inside them), and dst does not alias a or b (it is a
         // unique borrow).
         unsafe {
-            call(
-                (m, n, kb),
-                dst.as_mut_ptr(),
-                (1, n as isize),
+            call(GemmArgs {
+                mnk: (m, n, kb),
+                dst: dst.as_mut_ptr(),
+                dst_strides: (1, n as isize),
                 // After the first block: dst = 1 dst + 1 (this block's sum), as gemm adds its
                 // own blocks.
-                p0 > 0,
-                a.data.as_ptr().add(p0 * a.cs),
-                (a.cs as isize, a.rs as isize),
-                b.data.as_ptr().add(p0 * b.rs),
-                (b.cs as isize, b.rs as isize),
-            );
+                read_dst: p0 > 0,
+                lhs: a.data.as_ptr().add(p0 * a.cs),
+                lhs_strides: (a.cs as isize, a.rs as isize),
+                rhs: b.data.as_ptr().add(p0 * b.rs),
+                rhs_strides: (b.cs as isize, b.rs as isize),
+            });
         }
         p0 += kb;
         if p0 >= k {

@@ -23,99 +23,49 @@
 use gemm_common::simd::{MixedSimd, V3};
 use gemm_f32::microkernel::fma::f32 as avx2;
 
+use super::{gemm_call, GemmArgs, GemmCall};
+
 /// Whether `gemm` runs its AVX-512 code on this CPU (it checks AVX-512F alone, then uses
 /// AVX-512F instructions only).
 pub fn gemm_takes_avx512() -> bool {
     std::is_x86_feature_detected!("avx512f")
 }
 
-/// `gemm::gemm` as `super::gemm_product` calls it (alpha = beta = 1, no conjugation, one
-/// thread), with the AVX2 code for the calls that would not reach the packed microkernel.
+/// `gemm::gemm` as `super::gemm_blocks` calls it (alpha = beta = 1, no conjugation, one
+/// thread), with `gemm`'s AVX2 code for the calls whose sums would follow the vector width.
 ///
 /// # Safety
-/// The caller's contract of `gemm::gemm`: every index read or written lies inside the
-/// buffers, and `dst` aliases neither operand.
-#[allow(clippy::too_many_arguments)]
-pub unsafe fn product(
-    (m, n, k): (usize, usize, usize),
-    dst: *mut f32,
-    (dst_cs, dst_rs): (isize, isize),
-    read_dst: bool,
-    lhs: *const f32,
-    (lhs_cs, lhs_rs): (isize, isize),
-    rhs: *const f32,
-    (rhs_cs, rhs_rs): (isize, isize),
-) {
-    if gemm_takes_avx512()
-        && width_dependent(
-            (m, n, k),
-            (dst_cs, dst_rs),
-            (lhs_cs, lhs_rs),
-            (rhs_cs, rhs_rs),
-        )
-    {
-        on_avx2(
-            (m, n, k),
-            dst,
-            (dst_cs, dst_rs),
-            read_dst,
-            lhs,
-            (lhs_cs, lhs_rs),
-            rhs,
-            (rhs_cs, rhs_rs),
-        );
+/// As [`GemmCall`]'s: every index read or written inside the buffers, dst aliasing neither
+/// operand.
+pub(super) unsafe fn product(c: GemmArgs) {
+    let call: GemmCall = if gemm_takes_avx512() && width_dependent(&c) {
+        on_avx2
     } else {
-        gemm::gemm(
-            m,
-            n,
-            k,
-            dst,
-            dst_cs,
-            dst_rs,
-            read_dst,
-            lhs,
-            lhs_cs,
-            lhs_rs,
-            rhs,
-            rhs_cs,
-            rhs_rs,
-            1.0,
-            1.0,
-            false,
-            false,
-            false,
-            gemm::Parallelism::None,
-        );
-    }
+        gemm_call
+    };
+    call(c)
 }
 
 /// The same call on `gemm`'s AVX2 code whatever the CPU has: what the AVX2 build computes
-/// (`tests/matmul.rs` compares [`product`] with it on every shape of the nets' passes).
+/// (`tests/matmul.rs` compares [`product`] with it on every shape of the nets' passes). On a
+/// CPU without AVX2 and FMA, `gemm` itself (its scalar code there, in either build).
 ///
 /// # Safety
 /// As [`product`]'s.
-#[allow(clippy::too_many_arguments)]
-pub unsafe fn on_avx2(
-    (m, n, k): (usize, usize, usize),
-    dst: *mut f32,
-    (dst_cs, dst_rs): (isize, isize),
-    read_dst: bool,
-    lhs: *const f32,
-    (lhs_cs, lhs_rs): (isize, isize),
-    rhs: *const f32,
-    (rhs_cs, rhs_rs): (isize, isize),
-) {
-    // `gemm::gemm`'s own first step: a destination with contiguous columns is computed as
-    // its transpose, dst^T = rhs^T lhs^T (our strides are never negative, its second step).
-    let (m, n, dst_cs, dst_rs, lhs, lhs_cs, lhs_rs, rhs, rhs_cs, rhs_rs) = if dst_cs < dst_rs {
-        (
-            n, m, dst_rs, dst_cs, rhs, rhs_rs, rhs_cs, lhs, lhs_rs, lhs_cs,
-        )
-    } else {
-        (
-            m, n, dst_cs, dst_rs, lhs, lhs_cs, lhs_rs, rhs, rhs_cs, rhs_rs,
-        )
+pub(super) unsafe fn on_avx2(c: GemmArgs) {
+    let Some(simd) = <V3 as MixedSimd<f32, f32, f32, f32>>::try_new() else {
+        return gemm_call(c);
     };
+    let GemmArgs {
+        mnk: (m, n, k),
+        dst,
+        dst_strides: (dst_cs, dst_rs),
+        read_dst,
+        lhs,
+        lhs_strides: (lhs_cs, lhs_rs),
+        rhs,
+        rhs_strides: (rhs_cs, rhs_rs),
+    } = c.as_gemm_sees_it();
     // What `gemm_f32`'s AVX2 entry point (`fma::gemm_basic`) runs: 8 lanes, its microkernel
     // and horizontal-kernel tables, a plain multiply-add for its scalar fallbacks.
     const N: usize = 8;
@@ -129,7 +79,7 @@ pub unsafe fn on_avx2(
         { avx2::H_M },
         { avx2::H_N },
     >(
-        <V3 as MixedSimd<f32, f32, f32, f32>>::try_new().expect("an AVX-512 CPU has AVX2 and FMA"),
+        simd,
         m,
         n,
         k,
@@ -164,17 +114,10 @@ pub unsafe fn on_avx2(
 /// the column-major matrix-vector product (fused chains per output, by the vector or by the
 /// scalar fallback alike) and the inner index of 2 or less (scalar code). Its checks, in its
 /// order.
-fn width_dependent(
-    (m, n, k): (usize, usize, usize),
-    (dst_cs, dst_rs): (isize, isize),
-    (lhs_cs, lhs_rs): (isize, isize),
-    (rhs_cs, rhs_rs): (isize, isize),
-) -> bool {
-    let (m, n, dst_cs, dst_rs, lhs_cs, lhs_rs, rhs_cs, rhs_rs) = if dst_cs < dst_rs {
-        (n, m, dst_rs, dst_cs, rhs_rs, rhs_cs, lhs_rs, lhs_cs)
-    } else {
-        (m, n, dst_cs, dst_rs, lhs_cs, lhs_rs, rhs_cs, rhs_rs)
-    };
+fn width_dependent(c: &GemmArgs) -> bool {
+    let c = c.as_gemm_sees_it();
+    let ((m, n, k), (dst_cs, dst_rs)) = (c.mnk, c.dst_strides);
+    let ((lhs_cs, lhs_rs), (rhs_cs, rhs_rs)) = (c.lhs_strides, c.rhs_strides);
     if m == 0 || n == 0 || k == 0 {
         return false;
     }

@@ -4,8 +4,8 @@
 //!
 //! candle spends most of a small network's time outside the matmuls: one allocation and one
 //! pass per operation (bias add, ReLU, its backward, broadcasts, copies). Here each layer is one
-//! matrix product ([`crate::learn::matmul`]: the `gemm` crate's AVX2/FMA kernels natively, our
-//! own SIMD128 kernel in wasm) plus one fused pass for bias and ReLU; the backward
+//! matrix product ([`crate::learn::matmul`]: the `gemm` crate's AVX-512 or AVX2 kernels
+//! natively, our own SIMD128 kernel in wasm) plus one fused pass for bias and ReLU; the backward
 //! pass is two matmuls and one fused pass per layer. Inputs can be strided views (chaser i's
 //! columns of a batch row), so nothing is copied to call it. `tests/learners.rs` checks forward
 //! values, gradients and a whole update round against the candle path.

@@ -1,5 +1,5 @@
 //! The matrix product of the hand-written MLP passes ([`crate::learn::fastmlp`]): natively the
-//! `gemm` crate's kernels (AVX2/FMA by run-time choice), in wasm our own SIMD128 kernel.
+//! `gemm` crate's kernels (AVX-512 or AVX2/FMA by run-time choice), in wasm our own SIMD128 kernel.
 //!
 //! **The ordered product.** [`ordered`] defines one result for `A B`: every output is
 //! `((0 + a_0 b_0) + a_1 b_1) + ...`, the products in the order of the inner index, each

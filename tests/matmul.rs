@@ -184,17 +184,22 @@ fn the_avx512_build_gives_the_avx2_builds_bits() {
         }
     }
     shapes.extend(SHAPES);
+    // The build's product (m, n, k) against gemm's AVX2 code alone, bit for bit, for the layer
+    // (rows, din, dout).
+    type Dims = (usize, usize, usize);
+    fn agree(what: &str, (rows, din, dout): Dims, (m, n, k): Dims, a: Operand, b: Operand) {
+        let mut want = vec![f32::NAN; m * n];
+        avx2_product((m, n, k), &mut want, a, b);
+        let mut got = vec![f32::NAN; m * n];
+        product((m, n, k), &mut got, a, b, &mut Vec::new());
+        assert!(
+            same_bits(&got, &want),
+            "{what} at rows {rows}, din {din}, dout {dout}: not the AVX2 build's bits"
+        );
+    }
     for (rows, din, dout) in shapes {
-        each_product(rows, din, dout, &mut |what, (m, n, k), a, b| {
-            let mut want = vec![f32::NAN; m * n];
-            avx2_product((m, n, k), &mut want, a, b);
-            let mut got = vec![f32::NAN; m * n];
-            product((m, n, k), &mut got, a, b, &mut Vec::new());
-            let same = same_bits(&got, &want);
-            assert!(
-                same,
-                "{what} at rows {rows}, din {din}, dout {dout}: not the AVX2 build's bits"
-            );
+        each_product(rows, din, dout, &mut |what, mnk, a, b| {
+            agree(what, (rows, din, dout), mnk, a, b)
         });
         // The input gradient by an actor's own two action columns (fastmlp::backward).
         let w = random(din * dout, 6);
@@ -204,14 +209,12 @@ fn the_avx512_build_gives_the_avx2_builds_bits() {
             Operand::rows(&dz, dout),
             Operand::rows(&w[..cols * dout], dout).t(),
         );
-        let mut want = vec![f32::NAN; rows * cols];
-        avx2_product((rows, cols, dout), &mut want, a, b);
-        let mut got = vec![f32::NAN; rows * cols];
-        product((rows, cols, dout), &mut got, a, b, &mut Vec::new());
-        let same = same_bits(&got, &want);
-        assert!(
-            same,
-            "action columns at rows {rows}, din {din}, dout {dout}: not the AVX2 bits"
+        agree(
+            "action columns",
+            (rows, din, dout),
+            (rows, cols, dout),
+            a,
+            b,
         );
     }
 }

@@ -16,7 +16,7 @@
 //! (docs/BENCHMARKS.md). Its packed microkernel sums each output in the same fused chain as the
 //! AVX2 one; its narrow paths (one row or column, a few outputs) keep a partial sum per lane
 //! and would sum 16 lanes instead of 8, so those calls run on `gemm`'s AVX2 code
-//! ([`avx2_order`]): the build gives the AVX2 build's bits on every machine
+//! (`matmul/avx2_order.rs`): the build gives the AVX2 build's bits on every machine
 //! (`tests/matmul.rs`; the committed runs replay byte for byte in it).
 //!
 //! **The relaxed build** (opt-in, `make pkg-relaxed`: wasm with `+relaxed-simd`) runs the same
@@ -155,7 +155,7 @@ fn gemm_product((m, n, k): (usize, usize, usize), dst: &mut [f32], a: Operand, b
 }
 
 /// [`product`] of the AVX-512 build on `gemm`'s AVX2 code alone, whatever the CPU: the AVX2
-/// build's result, which the AVX-512 build must give to the bit ([`avx2_order`]).
+/// build's result, which the AVX-512 build must give to the bit (`matmul/avx2_order.rs`).
 #[cfg(all(feature = "avx512", target_arch = "x86_64"))]
 pub fn avx2_product((m, n, k): (usize, usize, usize), dst: &mut [f32], a: Operand, b: Operand) {
     check((m, n, k), dst, &a, &b);
@@ -371,4 +371,4 @@ pub fn plain((m, n, k): (usize, usize, usize), dst: &mut [f32], a: Operand, b: O
 pub(crate) mod simd128;
 
 #[cfg(all(feature = "avx512", target_arch = "x86_64"))]
-pub mod avx2_order;
+mod avx2_order;

@@ -154,7 +154,6 @@ pub type Progress<'a> = &'a (dyn Fn(usize, f64) + Sync);
 /// The window of the progress bar's rolling success (the page's too).
 pub const ROLLING: usize = 100;
 
-/// Trains `cfg` in `dir` to the end (or to a signal).
 /// Says once per process when a candle-engine run sums by the CPU: in the default build on an
 /// AVX-512 CPU candle calls `gemm`'s AVX-512 kernels, whose narrow products do not give the
 /// AVX2 kernels' bits (src/learn/matmul/avx2_order.rs covers the fast engine only).
@@ -173,6 +172,7 @@ fn note_candle_on_avx512(cfg: &Config) {
     }
 }
 
+/// Trains `cfg` in `dir` to the end (or to a signal).
 pub fn train_in(
     cfg: Config,
     dir: &Path,

@@ -8,8 +8,9 @@
 //! two narrow paths do not: the "horizontal" kernel (outputs `m n <= 256` with both operands
 //! contiguous along the inner index) and the row-major matrix-vector product (`m` or `n` of
 //! 1, the other operand contiguous along the inner index) keep one partial sum per vector lane
-//! and add the lanes at the end, 16 lanes with AVX-512 and 8 with AVX2, so their sums differ (the critic's output layer, `B x 64 -> B x 1`, at every
-//! batch; the input gradient by an actor's two action columns below 129 rows).
+//! and add the lanes at the end, 16 lanes with AVX-512 and 8 with AVX2, so their sums differ
+//! (the critic's output layer, `B x 64 -> B x 1`, at every batch; the input gradient by an
+//! actor's two action columns below 129 rows).
 //!
 //! So on a CPU where `gemm` takes its AVX-512 code, [`product`] sends the calls that would take
 //! those two paths to `gemm`'s AVX2 code instead: the same generic driver

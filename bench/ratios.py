@@ -76,6 +76,14 @@ def main():
             # The roofline (issue 32): the round's GFLOP/s at batch 1024 against the FMA peak
             # the native run measured on this core in this cycle.
             row[f"{n}_of_peak"] = res[n]["update_gflops"] / res["native"]["peak_gflops"]
+            if n != "native":
+                # And against the peak of its own build, measured in the same run: WebAssembly
+                # SIMD's multiply-then-add as the product kernel's step does it, operands in
+                # the first-level cache (src/experiments/roofline.rs); its products alone too.
+                own = res[n]["peak_gflops"]
+                row[f"{n}_peak_gflops"] = own
+                row[f"{n}_of_own_peak"] = res[n]["update_gflops"] / own
+                row[f"{n}_products_of_own_peak"] = res[n]["matmul_gflops"]["forward"] / own
         row["native_peak_gflops"] = res["native"]["peak_gflops"]
         # Which native kernel ran (`gemm-avx512` on an AVX-512 CPU, `gemm` elsewhere or for NATIVE_AVX2=1).
         row["native_kernel"] = res["native"]["roofline"]["product_kernel"]
@@ -114,7 +122,10 @@ def main():
     for n in wasms:
         label = n.replace("wasm-relaxed", "wasm (relaxed, Node)")
         print(f"  {label}/PyTorch: batch 1024 {fmt(n + '_1024')}, 256 {fmt(n + '_256')}; goal 1.0x, 2.5x")
-        print(f"  {n} update round: {pct(n + '_of_peak')} of the native FMA peak")
+        own = s[n + "_peak_gflops"]
+        print(f"  {n} update round: {pct(n + '_of_peak')} of the native FMA peak; "
+              f"{pct(n + '_of_own_peak')} of its own SIMD peak ({own['median']:.1f} GFLOP/s, "
+              f"{own['min']:.1f}-{own['max']:.1f}), its forward product alone {pct(n + '_products_of_own_peak')}")
         print(f"  {n} act {s[n + '_act_us']['median']:.2f} us; goal < 3 us")
 
 

@@ -91,6 +91,18 @@ fn the_benchmark_runs_in_wasm_with_every_key() {
         assert!(v.get(k).is_some(), "{k} missing");
     }
     assert!(v["update_rounds_per_s"]["256"].as_f64().unwrap() > 0.0);
+    assert_eq!(v["roofline"]["peak_kernel"], "simd128");
+}
+
+#[wasm_bindgen_test]
+fn the_peaks_flops_do_not_wrap_in_32_bits() {
+    use maddpg_e::experiments::roofline::peak_flops;
+    // 2^27 steps of the SIMD128 block (8 accumulators of 4 lanes, a multiply and an add: 64
+    // FLOPs a step; 0.17 s at 50 GFLOP/s) are 2^33 FLOPs, above 2^32, which a count in wasm's
+    // 32-bit usize wrapped (to 0 here; the bench's peak then read low).
+    let steps = 1usize << 27;
+    assert_eq!(peak_flops("simd128", steps), (steps as f64) * 64.0);
+    assert!(peak_flops("simd128", steps) > u32::MAX as f64);
 }
 
 #[wasm_bindgen_test]

@@ -14,7 +14,7 @@
 //! | `icm_update_candle_ms` | the same on candle, milliseconds |
 //! | `update_gflops` | GFLOP/s the update round reaches at batch 1024 (its matmul FLOPs, [`roofline`](crate::experiments::roofline), times its rate) |
 //! | `matmul_gflops` | `{"forward": .., "weight_gradient": .., "input_gradient": ..}`: GFLOP/s of the build's matrix product alone on a hidden layer's three products at batch 1024 ([`roofline::matmul_gflops`](crate::experiments::roofline::matmul_gflops)) |
-//! | `peak_gflops` | the core's f32 multiply-add peak, measured in the same run by a microbenchmark ([`roofline::fma_peak_gflops`](crate::experiments::roofline::fma_peak_gflops)) |
+//! | `peak_gflops` | the core's f32 multiply-add peak, measured in the same run by a microbenchmark ([`roofline::fma_peak_gflops`](crate::experiments::roofline::fma_peak_gflops); in wasm SIMD128's, as the product kernel's step) |
 //! | `roofline` | one round's GFLOP, its fraction of the peak, the peak's kernel and the build's product kernel (`gemm`, `simd128`, or `simd128-relaxed` in the opt-in relaxed package) |
 //!
 //! The clock is passed in (wasm32 has no `std::time::Instant`); `scale` multiplies every

@@ -109,26 +109,48 @@ mod x86 {
     }
 }
 
-/// The same in WebAssembly SIMD: `ACC` accumulators of 4 lanes, each step the wasm kernel's own
-/// multiply-add (`matmul::simd128::madd`: a multiply and an add, SIMD128 having no fused one;
-/// in the relaxed build the relaxed multiply-add), so the peak of what that kernel can do.
+/// The peak of WebAssembly SIMD, which has no fused multiply-add: the inner step of the
+/// product kernel (`matmul::simd128`'s 4 x 8 register block) with its operands in the
+/// first-level cache, `iters` steps. Each step loads two vectors of B and broadcasts four
+/// values of A, then does the kernel's own multiply-add (`madd`: a multiply and an add, or in
+/// the relaxed build the relaxed multiply-add) on each of 8 accumulators. The multiply is off
+/// the accumulators' chains, as in a product: a chain through both (`acc = acc m + a`, this
+/// function until 2026-12-24) is bound by the multiply's and the add's latency over the 8
+/// chains V8 keeps in registers, and measured 32-38 GFLOP/s on a Zen 5 core where the
+/// products ran at 45-54, a "peak" below what it bounds.
 #[cfg(target_arch = "wasm32")]
 #[inline(never)]
 fn simd128(iters: usize) -> f32 {
     use crate::learn::matmul::{simd128::madd, RELAXED};
     use core::arch::wasm32::*;
-    let (m, a) = (f32x4_splat(0.999_999), f32x4_splat(1e-7));
-    let mut acc = [f32x4_splat(1.0); 8];
-    // Sixteen steps of 8 independent chains, then through memory (`black_box`) once.
-    for _ in 0..iters * ACC / 128 {
-        for _ in 0..16 {
-            for v in acc.iter_mut() {
-                *v = madd::<{ RELAXED }>(*v, m, a);
+    // 64 steps of the block: B's 64 rows of 8 columns and A's 4 rows of 64 (2 KiB, 1 KiB).
+    const P: usize = SIMD_STEPS;
+    let b = [1e-3f32; P * 8];
+    let a = [1e-3f32; 4 * P];
+    let mut acc = [[f32x4_splat(0.0); 2]; 4];
+    for _ in 0..iters.div_ceil(P) {
+        // Through `black_box`, so that the compiler cannot fold the loads across passes.
+        let (a, b) = std::hint::black_box((a.as_ptr(), b.as_ptr()));
+        for p in 0..P {
+            // SAFETY: p < P keeps every read inside the two arrays.
+            unsafe {
+                let bv = [
+                    v128_load(b.add(p * 8) as *const v128),
+                    v128_load(b.add(p * 8 + 4) as *const v128),
+                ];
+                for (r, row) in acc.iter_mut().enumerate() {
+                    let av = f32x4_splat(*a.add(r * P + p));
+                    for (s, y) in row.iter_mut().zip(&bv) {
+                        *s = madd::<{ RELAXED }>(av, *y, *s);
+                    }
+                }
             }
         }
-        acc = std::hint::black_box(acc);
     }
-    let s = acc.iter().fold(f32x4_splat(0.0), |s, v| f32x4_add(s, *v));
+    let s = acc
+        .iter()
+        .flatten()
+        .fold(f32x4_splat(0.0), |s, v| f32x4_add(s, *v));
     f32x4_extract_lane::<0>(s)
         + f32x4_extract_lane::<1>(s)
         + f32x4_extract_lane::<2>(s)
@@ -154,19 +176,47 @@ pub fn peak_kernel() -> &'static str {
     "portable"
 }
 
+/// Steps of the SIMD128 kernel's block per pass over its operands (see `simd128`).
+const SIMD_STEPS: usize = 64;
+
+/// The FLOPs of one run of `iters` of [`peak_kernel`]'s kernel `kernel`: for the 12 vectors of
+/// `avx512`, `avx2-fma` and `portable` one multiply-add (2 FLOPs) a lane and iteration; for
+/// `simd128` whole passes of 64 steps of 8 accumulators of 4 lanes. Counted in f64: in wasm
+/// `usize` has 32 bits, and a tenth of a second at 50 GFLOP/s overflows it (until 2026-12-24 a
+/// longer run's peak came out wrapped).
+///
+/// ```
+/// use maddpg_e::experiments::roofline::peak_flops;
+/// assert_eq!(peak_flops("avx512", 10), 10.0 * 12.0 * 16.0 * 2.0);
+/// // 65 steps are two passes of 64.
+/// assert_eq!(peak_flops("simd128", 65), 2.0 * 64.0 * 8.0 * 4.0 * 2.0);
+/// ```
+pub fn peak_flops(kernel: &str, iters: usize) -> f64 {
+    let lanes = match kernel {
+        "simd128" | "simd128-relaxed" => {
+            return iters.div_ceil(SIMD_STEPS) as f64 * (SIMD_STEPS * 8 * 4 * 2) as f64;
+        }
+        "avx2-fma" => 8,
+        _ => 16,
+    };
+    iters as f64 * (ACC * lanes * 2) as f64
+}
+
 /// One run of the widest kernel this core has: (FLOPs, checksum).
 fn kernel(iters: usize) -> (f64, f32) {
-    match peak_kernel() {
+    let name = peak_kernel();
+    let sum = match name {
         #[cfg(target_arch = "x86_64")]
         // SAFETY: the feature was detected at run time just above.
-        "avx512" => ((iters * ACC * 16 * 2) as f64, unsafe { x86::avx512(iters) }),
+        "avx512" => unsafe { x86::avx512(iters) },
         #[cfg(target_arch = "x86_64")]
         // SAFETY: as above.
-        "avx2-fma" => ((iters * ACC * 8 * 2) as f64, unsafe { x86::avx2(iters) }),
+        "avx2-fma" => unsafe { x86::avx2(iters) },
         #[cfg(target_arch = "wasm32")]
-        "simd128" | "simd128-relaxed" => ((iters * ACC * 4 * 2) as f64, simd128(iters)),
-        _ => ((iters * ACC * 16 * 2) as f64, portable(iters)),
-    }
+        "simd128" | "simd128-relaxed" => simd128(iters),
+        _ => portable(iters),
+    };
+    (peak_flops(name, iters), sum)
 }
 
 /// The core's f32 multiply-add peak in GFLOP/s: the best of `repeats` runs of about `seconds`

@@ -46,8 +46,9 @@ pub fn update_round_flops(team: Team, hidden: usize, batch: usize) -> f64 {
     2.0 * ((critic_step + actor_step) * team.chasers * batch) as f64
 }
 
-/// Independent accumulators per kernel: enough to cover the FMA latency (4-5 cycles) times two
-/// issue ports.
+/// Independent accumulators of the AVX-512, AVX2 and portable kernels: enough to cover the FMA
+/// latency (4-5 cycles) times two issue ports. (The SIMD128 kernel has the product kernel's 8,
+/// as many as V8 keeps in registers.)
 const ACC: usize = 12;
 
 /// `iters` rounds of one multiply-add on each of `ACC` vectors of 16 lanes, portable Rust (the
